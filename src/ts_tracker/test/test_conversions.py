@@ -1,0 +1,117 @@
+"""Round trips and bad input of ts_tracker.conversions (no DDS)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from sensor_msgs.msg import CameraInfo, Image, JointState
+from visualization_msgs.msg import MarkerArray
+
+from ts_tracker import conversions as conv
+from ts_tracker.camera_model import StereoRig
+from ts_tracker.errors import CameraInfoError, HeadStateError, ImageError
+from ts_tracker.geometry import axis_to_quaternion, quaternion_to_axis
+
+
+def test_markers_round_trip_keeps_names_poses_and_stamp() -> None:
+    obs = {
+        'red': (np.array([1.0, 0.2, 0.8]), axis_to_quaternion(np.array([0.0, 0.3, 1.0]))),
+        'blue': (np.array([1.2, -0.3, 0.75]), np.array([0.0, 0.0, 0.0, 1.0])),
+    }
+    msg = conv.observations_to_markers(12.25, obs)
+    assert [m.ns for m in msg.markers] == ['blue', 'red']
+    assert msg.markers[0].header.frame_id == 'world'
+    assert msg.markers[0].id == conv.object_id('blue')
+    stamp, back = conv.markers_to_observations(msg)
+    assert stamp == pytest.approx(12.25)
+    for name, (p, q) in obs.items():
+        np.testing.assert_allclose(back[name][0], p)
+        np.testing.assert_allclose(back[name][1], q / np.linalg.norm(q), atol=1e-12)
+
+
+def test_markers_skip_non_finite_and_empty_array_has_nan_stamp() -> None:
+    msg = conv.observations_to_markers(1.0, {'red': (np.array([math.nan, 0, 0]),
+                                                     np.array([0.0, 0, 0, 1]))})
+    _, back = conv.markers_to_observations(msg)
+    assert back == {}
+    stamp, back = conv.markers_to_observations(MarkerArray())
+    assert math.isnan(stamp) and back == {}
+
+
+def test_axis_quaternion_minimal_rotation() -> None:
+    for axis in ([0, 0, 1], [1, 0, 0], [0.3, -0.4, 0.8], [0, 0, -1]):
+        a = np.asarray(axis, float) / np.linalg.norm(axis)
+        np.testing.assert_allclose(quaternion_to_axis(axis_to_quaternion(a)), a, atol=1e-12)
+
+
+@pytest.mark.parametrize('encoding', ['rgb8', 'bgr8', 'mono8'])
+def test_image_decodes_to_bgr(encoding: str) -> None:
+    rng = np.random.default_rng(0)
+    bgr = rng.integers(0, 255, (4, 6, 3), dtype=np.uint8)
+    msg = Image(width=6, height=4, encoding=encoding)
+    if encoding == 'rgb8':
+        msg.data = bgr[:, :, ::-1].tobytes()
+        msg.step = 18
+    elif encoding == 'bgr8':
+        msg.data = bgr.tobytes()
+        msg.step = 18
+    else:
+        msg.data = bgr[:, :, 0].tobytes()
+        msg.step = 6
+    out = conv.image_to_bgr(msg)
+    assert out.shape == (4, 6, 3)
+    if encoding != 'mono8':
+        np.testing.assert_array_equal(out, bgr)
+
+
+def test_bad_images_raise_named_errors() -> None:
+    with pytest.raises(ImageError, match='empty'):
+        conv.image_to_bgr(Image())
+    with pytest.raises(ImageError, match='encoding'):
+        conv.image_to_bgr(Image(width=2, height=2, step=8, encoding='32FC1', data=bytes(16)))
+    with pytest.raises(ImageError, match='does not fit'):
+        conv.image_to_bgr(Image(width=4, height=4, step=12, encoding='rgb8', data=bytes(20)))
+    with pytest.raises(ImageError, match='camera info says'):
+        conv.check_image_matches(np.zeros((10, 20, 3), np.uint8), 640, 480, 'left')
+
+
+def test_compressed_round_trip() -> None:
+    bgr = np.full((48, 64, 3), (30, 200, 90), np.uint8)
+    msg = conv.bgr_to_compressed(bgr, 1.5, 'camera_left')
+    out = conv.compressed_to_bgr(msg)
+    assert out.shape == bgr.shape
+    assert np.abs(out.astype(int) - bgr).max() < 6
+
+
+def test_camera_info_round_trip_and_missing_values() -> None:
+    rig = StereoRig.default()
+    msg = conv.camera_to_camera_info(rig.right, 'camera_right', 3.0)
+    camera = conv.camera_info_to_camera(msg)
+    np.testing.assert_allclose(camera.P, rig.right.P)
+    np.testing.assert_allclose(camera.D, rig.right.D)
+    assert msg.header.frame_id == 'camera_right'
+    with pytest.raises(CameraInfoError):
+        conv.camera_info_to_camera(CameraInfo())
+
+
+def test_joint_state_rejects_nan_and_missing_joint() -> None:
+    stamp, pan, tilt = conv.joint_state_to_head(conv.head_to_joint_state(2.0, 0.1, -0.2))
+    assert (stamp, pan, tilt) == (pytest.approx(2.0), pytest.approx(0.1), pytest.approx(-0.2))
+    with pytest.raises(HeadStateError, match='nan'):
+        conv.joint_state_to_head(conv.head_to_joint_state(2.0, math.nan, 0.0))
+    with pytest.raises(HeadStateError, match='head_tilt'):
+        conv.joint_state_to_head(JointState(name=['head_pan'], position=[0.0]))
+
+
+def test_saliency_diagnostics_round_trip() -> None:
+    msg = conv.saliency_to_diagnostics(3.0, {'red': 0.9, 'blue': 0.1}, {'red': 1e-3},
+                                       {'red': 0.2}, 'red')
+    assert [s.name for s in msg.status] == ['saliency/blue', 'saliency/red']
+    scores, salient = conv.diagnostics_to_saliency(msg)
+    assert salient == 'red' and scores['red'] == pytest.approx(0.9)
+
+
+def test_head_command_layout() -> None:
+    assert conv.msg_to_head_command(conv.head_command_to_msg(0.1, 0.2)) == (0.1, 0.2)

@@ -1,0 +1,1 @@
+"""Stereo colour tracking, saliency with hysteresis, gaze control and stereo calibration."""
