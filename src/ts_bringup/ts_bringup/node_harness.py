@@ -8,6 +8,7 @@ and is ended on teardown, also when the test fails. Logs of a failed test are pr
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import os
 import signal
@@ -162,10 +163,8 @@ class RosGraph:
 
     def stop_all(self) -> None:
         for name in list(self.processes):
-            try:
+            with contextlib.suppress(ProcessLookupError):
                 self.stop(name)
-            except ProcessLookupError:
-                pass
 
     def logs(self) -> str:
         return '\n'.join(f'----- {p.name} -----\n{p.log()}' for p in self.processes.values())
