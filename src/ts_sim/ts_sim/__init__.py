@@ -1,0 +1,1 @@
+"""Simulated world of the task-space selection workspace: stereo head, objects, scripted teacher."""
