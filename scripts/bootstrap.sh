@@ -53,8 +53,10 @@ if [ ! -d "$root/install" ] || [ "$(cat "$root/install/.build-stamp" 2>/dev/null
   # sourcing install/setup.bash: one .pth line per package source, one symlink per executable.
   site="$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
   : > "$site/ts_workspace.pth"
+  # build/<pkg> holds the package (symlinked to src/) and its egg-info, which the console
+  # scripts' entry-point lookup needs.
   for pkg in "$root"/src/*/; do
-    [ -f "$pkg/package.xml" ] && echo "${pkg%/}" >> "$site/ts_workspace.pth"
+    [ -f "$pkg/package.xml" ] && echo "$root/build/$(basename "$pkg")" >> "$site/ts_workspace.pth"
   done
   for exe in "$root"/install/*/lib/*/*; do
     [ -f "$exe" ] && [ -x "$exe" ] && ln -sf "$exe" "$venv/bin/$(basename "$exe")"
