@@ -1,0 +1,168 @@
+"""Unit tests of the ts_pool core (no DDS)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from ts_pool.conflicts import jacobian_full_row_rank, predefined_conflict
+from ts_pool.demonstration import RawDemonstration, Segmenter
+from ts_pool.errors import DemonstrationRejected, PoolError
+from ts_pool.pool import PoolConfig, build_pool, task_spaces_from_description
+from ts_pool.resampling import ResampleConfig, principal_axis, resample
+from ts_pool.task_spaces import build_task_spaces, make_space, tilt_vector
+
+UP = np.array([0.0, 0.0, 0.0, 1.0])
+
+
+def _demo(index: int, salient: str | None = 'red', n: int = 60, shift: float = 0.0,
+          objects: tuple[str, ...] = ('green', 'red')) -> RawDemonstration:
+    t = np.linspace(0.0, 3.0, n)
+    positions = {}
+    for k, name in enumerate(objects):
+        p = np.zeros((n, 3))
+        p[:, 0] = shift + 0.1 * k
+        if name == salient:
+            p[:, 0] += 0.2 * t / 3.0
+            p[:, 2] = 0.1 * np.sin(np.pi * t / 3.0)
+        positions[name] = p
+    orientations = {name: np.tile(UP, (n, 1)) for name in objects}
+    return RawDemonstration(index, t, positions, orientations, salient)
+
+
+def test_core_does_not_import_rclpy() -> None:
+    code = ('import sys, ts_pool.pool, ts_pool.conflicts, ts_pool.demonstration; '
+            "sys.exit('rclpy' in sys.modules)")
+    assert subprocess.run([sys.executable, '-c', code], check=False).returncode == 0
+
+
+def test_segmenter_cuts_by_index_and_votes_salient() -> None:
+    seg = Segmenter()
+    obs = {'red': (np.zeros(3), UP)}
+    seg.observe(0.0, obs)  # before any index: ignored
+    assert seg.index(0) is None
+    seg.salient('red')
+    for k in range(5):
+        seg.observe(0.1 * (k + 1), obs)
+    seg.salient('green')
+    seg.observe(0.6, obs)
+    closed = seg.index(-1)
+    assert closed is not None and closed.index == 0
+    assert closed.times.size == 6 and closed.salient == 'red'
+    seg.observe(0.7, obs)  # between demonstrations: ignored
+    seg.index(1)
+    seg.observe(0.8, obs)
+    seg.observe(0.8, obs)  # not newer: ignored
+    last = seg.finish()
+    assert last is not None and last.index == 1 and last.times.size == 1
+    assert last.salient == 'green'
+
+
+def test_resample_uniform_grid_and_short_gap_interpolated() -> None:
+    d = _demo(0)
+    d.positions['red'][10:15] = np.nan  # ~0.25 s gap
+    r = resample(d, ResampleConfig(dt=0.05, max_gap_s=0.5))
+    assert np.allclose(np.diff(r.times), 0.05)
+    assert r.times[0] == 0.0 and r.times[-1] == pytest.approx(3.0)
+    assert np.all(np.isfinite(r.positions['red']))
+
+
+def test_resample_rejects_long_gap_with_reason() -> None:
+    d = _demo(3)
+    d.positions['green'][10:30] = np.nan  # ~1 s gap
+    with pytest.raises(DemonstrationRejected, match=r"demonstration 3 rejected: object 'green' "
+                                                    r'unseen for 1\.0\d+ s'):
+        resample(d, ResampleConfig(max_gap_s=0.5))
+
+
+def test_pool_rejects_demo_and_keeps_others() -> None:
+    demos = [_demo(i, shift=0.1 * i) for i in range(3)]
+    demos[1].positions['red'][:25] = np.nan
+    pool = build_pool(demos, PoolConfig(resample=ResampleConfig(max_gap_s=0.5)))
+    assert [d.index for d in pool.demonstrations] == [0, 2]
+    assert pool.rejected and pool.rejected[0][0] == 1
+    assert 'first' in pool.rejected[0][1]
+
+
+def test_table_one_maps() -> None:
+    demos = [_demo(i, shift=0.3 * i) for i in range(2)]
+    pool = build_pool(demos)
+    names = [s.name for s in pool.task_spaces]
+    for expected in ('A.1[green]', 'A.1[red]', 'A.2[red]', 'A.3[red]', 'A.4[green,red]',
+                     'A.1[salient]', 'A.5[salient,other]'):
+        assert expected in names
+    d0 = pool.demonstrations[0].values
+    a1 = d0[:, pool.columns('A.1[red]')]
+    a3 = d0[:, pool.columns('A.3[red]')]
+    a4 = d0[:, pool.columns('A.4[green,red]')]
+    a5 = d0[:, pool.columns('A.5[salient,other]')]
+    green = d0[:, pool.columns('A.1[green]')]
+    assert np.allclose(a3, a1 - a1[0])  # A.3
+    assert np.allclose(a4, green - a1)  # A.4: first minus second
+    assert np.allclose(a5, a1 - green)  # A.5: salient minus other
+    assert pool.space('A.5[salient,other]').alias_of == 'A.4[green,red]'
+    assert pool.dimension_names[0] == 'A.1[green]/x'
+
+
+def test_role_spaces_follow_the_salient_object() -> None:
+    demos = [_demo(0, salient='red'), _demo(1, salient='green')]
+    pool = build_pool(demos)
+    a5 = pool.trajectories('A.5[salient,other]')
+    assert np.allclose(a5[0][-1] - a5[0][0], a5[1][-1] - a5[1][0])  # the mover agrees
+    assert pool.space('A.5[salient,other]').alias_of == ''
+
+
+def test_tilt_vector() -> None:
+    axes = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
+    tv = tilt_vector(axes)
+    assert np.allclose(tv, [[0, 0], [0, np.pi / 2], [np.pi / 2, 0]])
+    # a quaternion rotating by 0.3 rad about world x tilts z towards -y: tilt (0.3, 0)
+    q = np.array([np.sin(0.15), 0.0, 0.0, np.cos(0.15)])
+    assert np.allclose(tilt_vector(principal_axis(q[None]))[0], [0.3, 0.0])
+
+
+def test_bad_inputs_named() -> None:
+    with pytest.raises(PoolError, match='different object sets'):
+        build_pool([_demo(0), _demo(1, objects=('green', 'red', 'blue'))])
+    with pytest.raises(PoolError, match="object 'yellow' was never seen"):
+        build_pool([_demo(0), _demo(1)], PoolConfig(objects=('red', 'yellow')))
+    with pytest.raises(PoolError, match="salient object 'pink' is not among"):
+        build_pool([_demo(0), _demo(1, salient='pink')])
+    with pytest.raises(PoolError, match='no demonstrations'):
+        build_pool([])
+
+
+def test_paper_conflict_example_both_ways_agree() -> None:
+    objs = ['blue', 'red']
+    a1r, a1b = make_space('A.1', ('red',)), make_space('A.1', ('blue',))
+    a4 = make_space('A.4', ('blue', 'red'))
+    cands = [[a1r, a1b], [a1r, a4], [a1b, a4], [a1r, a1b, a4]]
+    for c in cands:
+        full = jacobian_full_row_rank(c, objs, [None])
+        assert full != predefined_conflict(c, objs, [None])
+    assert not jacobian_full_row_rank([a1r, a1b, a4], objs, [None])
+    assert predefined_conflict([a1r, make_space('A.3', ('red',))], objs, [None])
+
+
+def test_conflicts_agree_on_random_candidate_sets() -> None:
+    rng = np.random.default_rng(4)
+    objs = ['blue', 'green', 'red']
+    salients = ['red', 'green', 'red']
+    spaces = build_task_spaces(objs, salients)
+    for _ in range(300):
+        k = int(rng.integers(1, 6))
+        cand = [spaces[i] for i in rng.choice(len(spaces), size=k, replace=False)]
+        assert jacobian_full_row_rank(cand, objs, salients) != predefined_conflict(
+            cand, objs, salients)
+
+
+def test_description_round_trip() -> None:
+    pool = build_pool([_demo(0), _demo(1, salient='green')])
+    desc = pool.description()
+    spaces = task_spaces_from_description(desc)
+    assert spaces == pool.task_spaces
+    assert desc['salient_objects'] == {0: 'red', 1: 'green'}
+    assert 'position:red' in desc['conflict_groups']
