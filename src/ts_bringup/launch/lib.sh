@@ -9,7 +9,7 @@
 # Every script that sources it keeps DDS on loopback and gets a ROS_DOMAIN_ID of its own
 # unless the caller set one, and uses the workspace's Fast DDS profile.
 
-TS_LAUNCH_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+TS_LAUNCH_DIR="$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")"
 TS_CONFIG="${TS_CONFIG:-$(cd "$TS_LAUNCH_DIR/../config" && pwd)}"
 export TS_CONFIG
 

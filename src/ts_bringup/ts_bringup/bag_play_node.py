@@ -100,6 +100,20 @@ def play(options: PlayOptions, ros_args: list[str] | None = None) -> int:
         sys.stderr.write(f'bag_play: bag {options.bag} has no topic {", ".join(missing)}\n')
         return 2
 
+    playable, unknown = [], []
+    for topic in wanted:
+        try:
+            message_class(bag.topics[topic].msgtype)
+            playable.append(topic)
+        except UnknownMessageTypeError as err:
+            unknown.append(f'{topic}: {err}')
+    if not playable:
+        sys.stderr.write(f'bag_play: nothing to play in {options.bag}: {"; ".join(unknown)}\n')
+        bag.close()
+        return 2
+    for line in unknown:
+        sys.stderr.write(f'bag_play: warning: not playing {line}\n')
+
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.node import Node
@@ -111,13 +125,9 @@ def play(options: PlayOptions, ros_args: list[str] | None = None) -> int:
     node = Node('bag_play')
     publishers = {}
     reliable: list[object] = []
-    for topic in wanted:
+    for topic in playable:
         info = bag.topics[topic]
-        try:
-            cls = message_class(info.msgtype)
-        except UnknownMessageTypeError as err:
-            node.get_logger().warning(f'{err}; not playing {topic}')
-            continue
+        cls = message_class(info.msgtype)
         spec = info.qos or qos_spec('reliable')
         if options.max_speed and spec.reliability == 'reliable':
             spec = type(spec)(spec.reliability, spec.durability, spec.history,
