@@ -1,0 +1,101 @@
+"""Tracker core on rendered stereo pairs: accuracy, one-view objects, epipolar check, bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ts_tracker.camera_model import StereoRig
+from ts_tracker.errors import ImageError
+from ts_tracker.geometry import axis_angle_deg, quaternion_to_axis
+from ts_tracker.segmentation import ObjectColour
+from ts_tracker.tracker import StereoTracker, TrackerConfig, objects_from_mapping
+
+
+@pytest.fixture
+def tracker() -> StereoTracker:
+    return StereoTracker(StereoRig.default(), TrackerConfig())
+
+
+def test_four_objects_are_triangulated_within_5_mm(tracker, render, cylinder) -> None:
+    scene = [cylinder('red', (0.0, -0.15, 0.8)), cylinder('green', (0.2, 0.1, 0.78)),
+             cylinder('blue', (-0.15, 0.25, 0.85)), cylinder('yellow', (0.35, -0.3, 0.8))]
+    left, right = render(scene, pan=0.0, tilt=0.35)
+    result = tracker.process(1.0, left, right, 0.0, 0.35)
+    assert set(result.objects) == {'red', 'green', 'blue', 'yellow'}
+    for obj in scene:
+        error = np.linalg.norm(result.objects[obj.name].position - np.asarray(obj.centre))
+        assert error < 0.005, (obj.name, error)
+        # upright cylinders: axis is world z
+        assert axis_angle_deg(result.objects[obj.name].axis, [0, 0, 1]) < 3.0
+
+
+def test_tilted_bottle_axis_within_3_degrees_and_quaternion_z_is_axis(
+    tracker, render, cylinder
+) -> None:
+    for axis in ((0.5, 0.3, 0.8), (0.0, 0.7, 0.7), (0.6, -0.2, 0.6)):
+        scene = [cylinder('blue', (0.1, 0.05, 0.85), axis=axis, radius=0.025, height=0.2)]
+        left, right = render(scene, pan=0.05, tilt=0.3)
+        pose = tracker.process(0.0, left, right, 0.05, 0.3).objects['blue']
+        assert pose.axis_measured
+        assert axis_angle_deg(pose.axis, axis) < 3.0, axis
+        assert pose.axis[2] > 0  # upward sign when first seen
+        np.testing.assert_allclose(quaternion_to_axis(pose.quaternion), pose.axis, atol=1e-9)
+        tracker.reset()
+
+
+def test_axis_sign_is_continuous_when_the_object_tips_over(tracker, render, cylinder) -> None:
+    previous = None
+    for angle in np.radians(np.arange(60, 125, 8)):
+        axis = (0.0, np.sin(angle), np.cos(angle))  # tips past horizontal towards -z
+        scene = [cylinder('red', (0.1, 0.0, 0.85), axis=axis, radius=0.02, height=0.2)]
+        left, right = render(scene, tilt=0.3)
+        pose = tracker.process(0.0, left, right, 0.0, 0.3).objects['red']
+        if previous is not None:
+            assert np.dot(pose.axis, previous) > 0.9
+        previous = pose.axis
+    assert previous[2] < 0  # followed the tip-over instead of flipping back up
+
+
+def test_object_in_one_view_only_is_not_reported(tracker, render, cylinder) -> None:
+    scene = [cylinder('red', (0.1, 0.0, 0.85))]
+    left, right = render(scene, tilt=0.3)
+    right[:] = 120
+    result = tracker.process(0.0, left, right, 0.0, 0.3)
+    assert 'red' not in result.objects
+    assert 'right' in result.missing['red']
+    assert result.missing['green'] == 'colour matches nothing in both views'
+
+
+def test_epipolar_check_rejects_blobs_on_different_rows(tracker, render, cylinder) -> None:
+    left, _ = render([cylinder('green', (0.1, 0.0, 0.95))], tilt=0.3)
+    _, right = render([cylinder('green', (0.1, 0.0, 0.80))], tilt=0.3)  # other row, same colour
+    result = tracker.process(0.0, left, right, 0.0, 0.3)
+    assert 'green' not in result.objects
+    assert result.missing['green'] == 'no epipolar-consistent blob pair'
+
+
+def test_head_pose_is_applied(tracker, render, cylinder) -> None:
+    scene = [cylinder('yellow', (0.0, 0.4, 0.8))]
+    left, right = render(scene, pan=0.35, tilt=0.3)
+    right_result = tracker.process(0.0, left, right, 0.35, 0.3).objects['yellow']
+    assert np.linalg.norm(right_result.position - np.array([0.0, 0.4, 0.8])) < 0.005
+    wrong = tracker.process(0.0, left, right, 0.0, 0.3).objects['yellow']
+    assert np.linalg.norm(wrong.position - np.array([0.0, 0.4, 0.8])) > 0.1
+
+
+def test_image_size_mismatch_raises(tracker) -> None:
+    with pytest.raises(ImageError, match='calibration is 640x480'):
+        tracker.process(0.0, np.zeros((240, 320, 3), np.uint8), np.zeros((240, 320, 3), np.uint8),
+                        0.0, 0.0)
+
+
+def test_objects_from_mapping_round_trip_and_errors() -> None:
+    objects = objects_from_mapping({'red': {'hsv_ranges': [[0, 100, 50, 10, 255, 255]],
+                                            'min_area_px': 20}})
+    assert objects[0].hsv_ranges == (((0, 100, 50), (10, 255, 255)),)
+    assert objects[0].min_area_px == 20
+    with pytest.raises(ValueError, match='6 numbers'):
+        objects_from_mapping({'red': {'hsv_ranges': [[0, 100, 50]]}})
+    with pytest.raises(ValueError, match='outside H'):
+        ObjectColour('x', (((0, 0, 0), (200, 255, 255)),))

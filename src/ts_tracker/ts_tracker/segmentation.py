@@ -1,0 +1,217 @@
+"""Colour segmentation and blob measurement of one camera view (numpy/OpenCV, no ROS).
+
+Per object a set of HSV ranges (OpenCV scale: H 0..179, S and V 0..255; red needs two ranges
+around H = 0). Detection is coarse-to-fine for speed: the view is downscaled, converted to HSV and
+thresholded once per object, opened/closed morphologically and split into connected components;
+each component that passes the size check is then re-segmented at full resolution inside its
+bounding box, and its sub-pixel centroid and principal axis come from the image moments of that
+full-resolution mask.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+from numpy.typing import NDArray
+
+from ts_tracker.errors import ConfigError, ImageError
+
+HsvRange = tuple[tuple[int, int, int], tuple[int, int, int]]
+
+
+@dataclass(frozen=True)
+class ObjectColour:
+    """A tracked object: its name, HSV ranges, blob size limits (full-resolution pixels) and the
+    elongation (ratio of principal standard deviations) above which its axis is measured."""
+
+    name: str
+    hsv_ranges: tuple[HsvRange, ...]
+    min_area_px: float = 40.0
+    max_area_px: float = 80000.0
+    min_elongation: float = 1.4
+    rgba: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
+
+    def __post_init__(self) -> None:
+        if not self.name:
+            raise ConfigError('an object colour needs a name')
+        if not self.hsv_ranges:
+            raise ConfigError(f'object {self.name!r} has no HSV range')
+        for lo, hi in self.hsv_ranges:
+            if len(lo) != 3 or len(hi) != 3:
+                raise ConfigError(f'object {self.name!r}: an HSV range needs 3 lower, 3 upper')
+            if not (0 <= lo[0] <= hi[0] <= 179) or any(
+                not (0 <= a <= b <= 255) for a, b in zip(lo[1:], hi[1:], strict=True)
+            ):
+                raise ConfigError(
+                    f'object {self.name!r}: HSV range {lo}..{hi} is outside H 0..179, S/V 0..255 '
+                    'or has lower > upper'
+                )
+        if not (0.0 < self.min_area_px < self.max_area_px):
+            raise ConfigError(
+                f'object {self.name!r}: need 0 < min_area_px < max_area_px, got '
+                f'{self.min_area_px}, {self.max_area_px}'
+            )
+
+
+@dataclass(frozen=True)
+class SegmentationConfig:
+    """How a view is segmented: downscale factor, morphology kernel (coarse pixels), ROI margin
+    (full-resolution pixels) and the number of candidate blobs kept per object."""
+
+    downscale: int = 2
+    morphology_kernel: int = 3
+    roi_margin_px: int = 4
+    max_candidates: int = 3
+
+    def __post_init__(self) -> None:
+        if self.downscale not in (1, 2, 4):
+            raise ConfigError(f'downscale must be 1, 2 or 4, got {self.downscale}')
+        if self.morphology_kernel < 0 or self.roi_margin_px < 0 or self.max_candidates < 1:
+            raise ConfigError('morphology_kernel and roi_margin_px must be >= 0, '
+                              'max_candidates >= 1')
+
+
+@dataclass(frozen=True)
+class Blob:
+    """One segmented region of a view, in raw (distorted) full-resolution pixels.
+
+    ``centroid`` (2,) is (u, v); ``covariance`` (2, 2) the second central moments divided by the
+    area; ``axis`` (2,) the unit principal direction; ``elongation`` = sqrt(lambda1 / lambda2)
+    with ``major_std`` = sqrt(lambda1), ``minor_std`` = sqrt(lambda2) (px);
+    ``bbox`` = (u0, v0, width, height); ``extent`` = (lowest, highest) offset (px) of the mask
+    along ``axis`` from the centroid, i.e. where the blob ends.
+    """
+
+    centroid: NDArray[np.float64]
+    area: float
+    covariance: NDArray[np.float64]
+    axis: NDArray[np.float64]
+    elongation: float
+    bbox: tuple[int, int, int, int]
+    extent: tuple[float, float] = (0.0, 0.0)
+    major_std: float = 0.0
+    minor_std: float = 0.0
+
+
+@dataclass
+class ViewDetections:
+    """Blobs per object name of one view (best candidate first), plus pixels matched per object
+    before the size check (to tell "colour matches nothing" from "blob too small")."""
+
+    blobs: dict[str, list[Blob]] = field(default_factory=dict)
+    matched_px: dict[str, int] = field(default_factory=dict)
+
+
+def threshold(hsv: NDArray[np.uint8], ranges: Sequence[HsvRange]) -> NDArray[np.uint8]:
+    """Binary mask (0/255) of the pixels of ``hsv`` inside any of ``ranges``."""
+    mask = cv2.inRange(hsv, np.array(ranges[0][0], np.uint8), np.array(ranges[0][1], np.uint8))
+    for lo, hi in ranges[1:]:
+        mask |= cv2.inRange(hsv, np.array(lo, np.uint8), np.array(hi, np.uint8))
+    return mask
+
+
+def blob_from_mask(mask: NDArray[np.uint8], offset: tuple[int, int]) -> Blob | None:
+    """Centroid, area and principal axis of a 0/255 mask whose top-left pixel is ``offset``."""
+    m = cv2.moments(mask, binaryImage=True)
+    area = m['m00']
+    if area <= 0.0:
+        return None
+    cu = m['m10'] / area + offset[0]
+    cv = m['m01'] / area + offset[1]
+    cov = np.array([[m['mu20'], m['mu11']], [m['mu11'], m['mu02']]]) / area
+    # closed-form eigen-decomposition of the symmetric 2x2 covariance
+    a, b, c = cov[0, 0], cov[0, 1], cov[1, 1]
+    half_trace, root = 0.5 * (a + c), math.hypot(0.5 * (a - c), b)
+    lam_major, lam_minor = max(half_trace + root, 1e-12), max(half_trace - root, 1e-12)
+    theta = 0.5 * math.atan2(2.0 * b, a - c)
+    axis = np.array([math.cos(theta), math.sin(theta)])
+    if axis[1] > 0 or (axis[1] == 0 and axis[0] < 0):  # canonical sign: pointing up in the image
+        axis = -axis
+    ys, xs = np.nonzero(mask)
+    along = (xs + (offset[0] - cu)) * axis[0] + (ys + (offset[1] - cv)) * axis[1]
+    bbox = (int(xs.min()) + offset[0], int(ys.min()) + offset[1],
+            int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1))
+    return Blob(
+        centroid=np.array([cu, cv]),
+        area=float(area),
+        covariance=cov,
+        axis=axis,
+        elongation=float(math.sqrt(lam_major / lam_minor)),
+        major_std=float(math.sqrt(lam_major)),
+        minor_std=float(math.sqrt(lam_minor)),
+        bbox=bbox,
+        extent=(float(along.min()) - 0.5, float(along.max()) + 0.5),
+    )
+
+
+class ViewSegmenter:
+    """Detects the configured objects' blobs in one BGR view; reuses its buffers between calls."""
+
+    def __init__(self, objects: Sequence[ObjectColour], config: SegmentationConfig) -> None:
+        names = [o.name for o in objects]
+        if len(set(names)) != len(names):
+            raise ConfigError(f'object names must be unique, got {names}')
+        if not objects:
+            raise ConfigError('at least one object colour must be configured')
+        self.objects = tuple(objects)
+        self.config = config
+        k = config.morphology_kernel
+        self._kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)) if k > 1 else None
+
+    def detect(self, image_bgr: NDArray[np.uint8]) -> ViewDetections:
+        """Blobs of every configured object in ``image_bgr`` (H, W, 3) uint8."""
+        if image_bgr.ndim != 3 or image_bgr.shape[2] != 3 or image_bgr.size == 0:
+            raise ImageError(f'expected an (H, W, 3) colour image, got shape {image_bgr.shape}')
+        s = self.config.downscale
+        height, width = image_bgr.shape[:2]
+        if s > 1:
+            small = cv2.resize(image_bgr, (width // s, height // s), interpolation=cv2.INTER_AREA)
+        else:
+            small = image_bgr
+        hsv_small = cv2.cvtColor(small, cv2.COLOR_BGR2HSV)
+        out = ViewDetections()
+        margin = self.config.roi_margin_px
+        for obj in self.objects:
+            mask = threshold(hsv_small, obj.hsv_ranges)
+            out.matched_px[obj.name] = int(cv2.countNonZero(mask)) * s * s
+            if self._kernel is not None:
+                mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, self._kernel)
+                mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, self._kernel)
+            contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+            blobs: list[Blob] = []
+            if contours:
+                # area of the coarse component (contour polygon plus its boundary pixels)
+                areas = np.array([cv2.contourArea(c) + 0.5 * len(c) + 1.0 for c in contours])
+                areas *= s * s
+                for i in np.argsort(-areas)[: self.config.max_candidates]:
+                    if not (obj.min_area_px <= areas[i] <= obj.max_area_px):
+                        continue
+                    blob = self._refine(image_bgr, obj, contours[i], margin)
+                    if blob is not None and obj.min_area_px <= blob.area <= obj.max_area_px:
+                        blobs.append(blob)
+            blobs.sort(key=lambda b: -b.area)
+            out.blobs[obj.name] = blobs
+        return out
+
+    def _refine(
+        self, image_bgr: NDArray[np.uint8], obj: ObjectColour, contour: NDArray[np.int32],
+        margin: int,
+    ) -> Blob | None:
+        """Full-resolution blob of one coarse component: threshold its bounding box at full
+        resolution and keep the pixels inside the (slightly dilated) coarse component."""
+        s = self.config.downscale
+        height, width = image_bgr.shape[:2]
+        x, y, w, h = cv2.boundingRect(contour)
+        u0, v0 = max(x * s - margin, 0), max(y * s - margin, 0)
+        u1, v1 = min((x + w) * s + margin, width), min((y + h) * s + margin, height)
+        fine = threshold(cv2.cvtColor(image_bgr[v0:v1, u0:u1], cv2.COLOR_BGR2HSV), obj.hsv_ranges)
+        # other pixels of the same colour in the box belong to another blob: mask them out
+        support = np.zeros_like(fine)
+        scaled = (contour * s + (s // 2 - u0, s // 2 - v0)).astype(np.int32)
+        cv2.drawContours(support, [scaled], 0, 255, thickness=cv2.FILLED)
+        cv2.drawContours(support, [scaled], 0, 255, thickness=2 * (s + margin) + 1)
+        return blob_from_mask(cv2.bitwise_and(fine, support), (u0, v0))

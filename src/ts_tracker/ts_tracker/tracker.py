@@ -1,0 +1,188 @@
+"""The stereo colour tracker core: a stereo pair and the head pose in, object poses in world out.
+
+Used alike by the ``tracker`` node and by the offline :mod:`ts_tracker.offline` (``ts_track``,
+the selector's ``ts_select`` on image bags). No ROS here.
+
+Per frame: segment both views (:mod:`ts_tracker.segmentation`), pair and triangulate each
+object's blobs (:mod:`ts_tracker.stereo`), transform the centre and the principal axis from the
+left rectified frame to ``world`` with the head pose at the image stamp
+(:mod:`ts_tracker.head_kinematics`). An object seen in one view only is not reported. The axis
+sign follows docs/topics.md: upwards when first seen, then continuous over time; objects that are
+not elongated keep their last axis (world z until one was measured).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ts_tracker.camera_model import StereoRig
+from ts_tracker.errors import ConfigError, ImageError
+from ts_tracker.geometry import axis_to_quaternion
+from ts_tracker.head_kinematics import DEFAULT_GEOMETRY, HeadGeometry, camera_poses
+from ts_tracker.segmentation import ObjectColour, SegmentationConfig, ViewSegmenter
+from ts_tracker.stereo import StereoConfig, StereoMatcher, rectify_blobs
+
+Array = NDArray[np.float64]
+
+# Default colours of the bundled bags' objects (OpenCV HSV: H 0..179). Red wraps around H = 0.
+DEFAULT_OBJECTS: tuple[ObjectColour, ...] = (
+    ObjectColour('red', (((0, 120, 60), (8, 255, 255)), ((170, 120, 60), (179, 255, 255))),
+                 rgba=(0.9, 0.1, 0.1, 1.0)),
+    ObjectColour('green', (((45, 100, 50), (80, 255, 255)),), rgba=(0.1, 0.8, 0.2, 1.0)),
+    ObjectColour('blue', (((100, 120, 50), (128, 255, 255)),), rgba=(0.1, 0.3, 0.9, 1.0)),
+    ObjectColour('yellow', (((20, 120, 80), (35, 255, 255)),), rgba=(0.95, 0.85, 0.1, 1.0)),
+)
+
+
+@dataclass(frozen=True)
+class TrackerConfig:
+    """Everything the tracker core needs besides the calibration."""
+
+    objects: tuple[ObjectColour, ...] = DEFAULT_OBJECTS
+    segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
+    stereo: StereoConfig = field(default_factory=StereoConfig)
+    geometry: HeadGeometry = DEFAULT_GEOMETRY
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(o.name for o in self.objects)
+
+
+def objects_from_mapping(spec: Mapping[str, Any]) -> tuple[ObjectColour, ...]:
+    """Object colours from a mapping ``{name: {hsv_ranges: [[h,s,v,h,s,v], ...], min_area_px,
+    max_area_px, min_elongation, rgba}}`` (as in config/tracker.yaml)."""
+    objects = []
+    for name, entry in spec.items():
+        if not isinstance(entry, Mapping) or 'hsv_ranges' not in entry:
+            raise ConfigError(f'object {name!r} needs an hsv_ranges list')
+        ranges = []
+        for r in entry['hsv_ranges']:
+            values = [int(v) for v in r]
+            if len(values) != 6:
+                raise ConfigError(f'object {name!r}: an HSV range is 6 numbers h,s,v,h,s,v; '
+                                  f'got {r}')
+            ranges.append((tuple(values[:3]), tuple(values[3:])))
+        kwargs = {k: float(entry[k]) for k in ('min_area_px', 'max_area_px', 'min_elongation')
+                  if k in entry}
+        if 'rgba' in entry:
+            kwargs['rgba'] = tuple(float(v) for v in entry['rgba'])
+        objects.append(ObjectColour(str(name), tuple(ranges), **kwargs))
+    return tuple(objects)
+
+
+def objects_to_mapping(objects: Sequence[ObjectColour]) -> dict[str, dict[str, Any]]:
+    """Inverse of :func:`objects_from_mapping`."""
+    return {
+        o.name: {
+            'hsv_ranges': [[*lo, *hi] for lo, hi in o.hsv_ranges],
+            'min_area_px': o.min_area_px,
+            'max_area_px': o.max_area_px,
+            'min_elongation': o.min_elongation,
+            'rgba': list(o.rgba),
+        }
+        for o in objects
+    }
+
+
+@dataclass(frozen=True)
+class ObjectPose:
+    """One tracked object in world: centre (3,) m, unit principal axis (3,), quaternion (x, y,
+    z, w) whose local z is that axis, and whether the axis was measured in this frame."""
+
+    position: Array
+    axis: Array
+    quaternion: Array
+    axis_measured: bool
+
+
+@dataclass
+class FrameResult:
+    """What one stereo pair gave: poses per seen object, and per object why it was not seen."""
+
+    stamp: float
+    objects: dict[str, ObjectPose]
+    missing: dict[str, str]
+
+    def observations(self) -> dict[str, tuple[Array, Array]]:
+        """{name: (position, quaternion)}, the layout of conversions.observations_to_markers."""
+        return {n: (p.position, p.quaternion) for n, p in self.objects.items()}
+
+
+class StereoTracker:
+    """Tracks the configured coloured objects in rectified stereo pairs (keeps axis continuity)."""
+
+    def __init__(self, rig: StereoRig, config: TrackerConfig | None = None) -> None:
+        self.config = config or TrackerConfig()
+        self.rig = rig
+        self._segmenter = ViewSegmenter(self.config.objects, self.config.segmentation)
+        self._matcher = StereoMatcher(rig, self.config.stereo)
+        self._last_axis: dict[str, Array] = {}
+        # left rectified -> left optical frame
+        self._R_optical_rect = rig.left.R.T
+
+    def with_rig(self, rig: StereoRig) -> StereoTracker:
+        """A tracker with the same configuration and axis history for a new calibration."""
+        other = StereoTracker(rig, self.config)
+        other._last_axis = dict(self._last_axis)
+        return other
+
+    def reset(self) -> None:
+        self._last_axis.clear()
+
+    def process(
+        self, stamp: float, left_bgr: NDArray[np.uint8], right_bgr: NDArray[np.uint8],
+        pan: float, tilt: float,
+    ) -> FrameResult:
+        """Track one stereo pair taken at ``stamp`` with the head at ``pan``, ``tilt`` (rad)."""
+        for side, image in (('left', left_bgr), ('right', right_bgr)):
+            if image.shape[:2] != (self.rig.left.height, self.rig.left.width):
+                raise ImageError(
+                    f'{side} image is {image.shape[1]}x{image.shape[0]} but the calibration is '
+                    f'{self.rig.left.width}x{self.rig.left.height}'
+                )
+        views_left = self._segmenter.detect(left_bgr)
+        views_right = self._segmenter.detect(right_bgr)
+        T_world_left = camera_poses(pan, tilt, self.config.geometry)['camera_left']
+        R_world_rect = T_world_left[:3, :3] @ self._R_optical_rect
+        objects: dict[str, ObjectPose] = {}
+        missing: dict[str, str] = {}
+        for obj in self.config.objects:
+            bl = views_left.blobs.get(obj.name, [])
+            br = views_right.blobs.get(obj.name, [])
+            if not bl or not br:
+                side = 'both views' if not bl and not br else ('left' if not bl else 'right')
+                matched = views_left.matched_px[obj.name] + views_right.matched_px[obj.name]
+                reason = 'colour matches nothing' if matched == 0 else 'no blob of valid size'
+                missing[obj.name] = f'{reason} in {side}'
+                continue
+            measurement = self._matcher.match(
+                rectify_blobs(self.rig.left, bl), rectify_blobs(self.rig.right, br),
+                obj.min_elongation,
+            )
+            if measurement is None:
+                missing[obj.name] = 'no epipolar-consistent blob pair'
+                continue
+            position = R_world_rect @ measurement.position + T_world_left[:3, 3]
+            previous = self._last_axis.get(obj.name)
+            if measurement.axis is not None:
+                axis = R_world_rect @ measurement.axis
+                reference = previous if previous is not None else np.array([0.0, 0.0, 1.0])
+                if float(np.dot(axis, reference)) < 0.0:
+                    axis = -axis
+                measured = True
+            else:
+                axis = previous if previous is not None else np.array([0.0, 0.0, 1.0])
+                measured = False
+            self._last_axis[obj.name] = axis
+            objects[obj.name] = ObjectPose(position, axis, axis_to_quaternion(axis), measured)
+        return FrameResult(stamp, objects, missing)
+
+
+def config_with_objects(config: TrackerConfig, objects: Sequence[ObjectColour]) -> TrackerConfig:
+    """``config`` with another object list."""
+    return replace(config, objects=tuple(objects))
