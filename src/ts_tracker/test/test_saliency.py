@@ -1,0 +1,112 @@
+"""Saliency with hysteresis (paper V-A) on synthetic object tracks."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ts_tracker.errors import ConfigError
+from ts_tracker.saliency import SaliencyConfig, SaliencyEstimator, weighted_variance
+
+RATE = 30.0
+Z = np.array([0.0, 0.0, 1.0])
+
+
+def shake(t: float, start: float, amplitude: float, duration: float = 1.0,
+          frequency: float = 2.5) -> np.ndarray:
+    """Lateral shake of an object at rest at the origin (like ts_sim's teacher)."""
+    local = t - start
+    if not 0.0 <= local <= duration:
+        return np.zeros(3)
+    window = math.sin(math.pi * local / duration) ** 2
+    return np.array([0.0, amplitude * window * math.sin(2 * math.pi * frequency * local), 0.0])
+
+
+def run(tracks, t_end: float, estimator: SaliencyEstimator | None = None, noise: float = 0.001):
+    """Feed tracks {name: f(t) -> position} and return [(t, salient)]."""
+    rng = np.random.default_rng(0)
+    estimator = estimator or SaliencyEstimator()
+    out = []
+    for k in range(round(t_end * RATE)):
+        t = k / RATE
+        obs = {n: (np.array(base) + f(t) + rng.normal(0, noise, 3), Z)
+               for n, (base, f) in tracks.items()}
+        out.append((t, estimator.update(t, obs).salient))
+    return out
+
+
+def first_time(history, name: str, after: float) -> float:
+    return next(t for t, s in history if t >= after and s == name)
+
+
+def test_objects_at_rest_are_not_salient() -> None:
+    history = run({'red': ((1, 0, 0.8), lambda t: np.zeros(3)),
+                   'blue': ((1, 0.3, 0.8), lambda t: np.zeros(3))}, 3.0)
+    assert all(s is None for _, s in history)
+
+
+def test_shaken_object_becomes_salient_within_half_a_second() -> None:
+    history = run({'red': ((1, 0, 0.8), lambda t: shake(t, 1.0, 0.03)),
+                   'blue': ((1, 0.3, 0.8), lambda t: np.zeros(3))}, 3.0)
+    assert first_time(history, 'red', 1.0) - 1.0 <= 0.5
+    assert all(s is None for t, s in history if t < 1.0)
+    assert history[-1][1] == 'red'  # and stays salient after the shake
+
+
+def test_shaking_wins_over_a_smooth_transport_of_another_object() -> None:
+    # the sim teacher's sequence: red shaken (1 s), red carried 30 cm over 3 s, a 0.6 s pause,
+    # then blue shaken to mark it for the next demonstration
+    def red(t: float) -> np.ndarray:
+        s = min(max((t - 1.0) / 3.0, 0.0), 1.0)
+        carry = np.array([0.0, 0.3 * (3 * s * s - 2 * s * s * s), 0.15 * math.sin(math.pi * s)])
+        return shake(t, 0.0, 0.03) + carry
+
+    history = run({'red': ((1, 0, 0.8), red),
+                   'blue': ((1, 0.3, 0.8), lambda t: shake(t, 4.6, 0.03))}, 6.0)
+    assert first_time(history, 'red', 0.0) <= 0.5
+    assert all(s == 'red' for t, s in history if 0.5 < t < 4.6)
+    assert first_time(history, 'blue', 4.6) - 4.6 <= 0.5
+
+
+@pytest.mark.parametrize(('ratio', 'flips'), [(1.3, False), (2.5, True)])
+def test_alternating_shaking_flips_only_above_the_margin(ratio: float, flips: bool) -> None:
+    # red and blue shaken alternately in 0.6 s bursts; blue's amplitude gives ratio x saliency
+    burst = 0.6
+    amp_blue = 0.03 * math.sqrt(ratio)
+
+    def red(t: float) -> np.ndarray:
+        k = int(t // burst)
+        return shake(t, k * burst, 0.03, burst) if k % 2 == 0 else np.zeros(3)
+
+    def blue(t: float) -> np.ndarray:
+        k = int(t // burst)
+        return shake(t, k * burst, amp_blue, burst) if k % 2 == 1 else np.zeros(3)
+
+    history = run({'red': ((1, 0, 0.8), red), 'blue': ((1, 0.3, 0.8), blue)}, 6.0)
+    after_first = [s for t, s in history if t > 0.5]
+    assert after_first[0] == 'red'
+    assert ('blue' in after_first) is flips
+
+
+def test_lost_salient_object_is_released() -> None:
+    estimator = SaliencyEstimator(SaliencyConfig(lost_timeout_s=0.5))
+    run({'red': ((1, 0, 0.8), lambda t: shake(t, 0.0, 0.03))}, 1.0, estimator)
+    assert estimator.salient == 'red'
+    state = estimator.update(2.0, {'blue': (np.array([1, 0, 0.8]), Z)})
+    assert state.salient is None
+
+
+def test_detrended_variance_ignores_a_straight_line() -> None:
+    t = np.linspace(0, 0.6, 19)
+    line = np.column_stack([0.2 * t, 0.1 * t, 0 * t])
+    assert weighted_variance(t, line, 0.6, 0.3, detrend=True) < 1e-12
+    assert weighted_variance(t, line, 0.6, 0.3, detrend=False) > 1e-4
+
+
+def test_bad_config() -> None:
+    with pytest.raises(ConfigError):
+        SaliencyConfig(window_s=0.0)
+    with pytest.raises(ConfigError):
+        SaliencyConfig(hysteresis_margin=-1)

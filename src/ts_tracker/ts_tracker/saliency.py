@@ -1,0 +1,163 @@
+"""Saliency of tracked objects with hysteresis (paper V-A, attention-based criterion; no ROS).
+
+"Saliency [...] is defined using the weighted variances of each object's position and orientation
+over a specific number of timesteps. The object that is moved and shaken most strongly is selected
+as the salient one. [...] In order to avoid too hectic fixation changes if the teacher is shaking
+two objects alternately, a simple hysteresis is incorporated."
+
+Per object, over a sliding window of ``window_s``, samples are weighted by recency
+(w_k = exp(-(t - t_k) / time_constant_s)) and the weighted variance (trace of the weighted
+covariance) of the position (m^2) and of the unit principal axis (~rad^2) is taken. With
+``detrend`` (default) the variance is taken about the weighted straight-line fit over time, so a
+smooth transport counts far less than shaking, which is how the teacher marks the important
+object. The saliency is ``position_weight * var_pos + orientation_weight * var_ori``.
+
+Hysteresis: the current salient object keeps a *held* saliency that follows its saliency up at
+once and decays with ``hold_time_constant_s``; another object takes over only when its saliency
+exceeds ``(1 + hysteresis_margin)`` times that held value (and ``min_saliency``). So two objects
+shaken alternately with similar strength do not make the gaze jump, while a clearly stronger
+shake wins at once. An object unseen for ``lost_timeout_s`` loses its salience.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ts_tracker.errors import ConfigError
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class SaliencyConfig:
+    window_s: float = 0.6
+    time_constant_s: float = 0.2
+    detrend: bool = True
+    position_weight: float = 1.0e4
+    orientation_weight: float = 10.0
+    min_saliency: float = 0.5
+    hysteresis_margin: float = 0.7
+    hold_time_constant_s: float = 3.0
+    lost_timeout_s: float = 2.0
+    min_samples: int = 4
+
+    def __post_init__(self) -> None:
+        if self.window_s <= 0.0 or self.time_constant_s <= 0.0 or self.hold_time_constant_s <= 0:
+            raise ConfigError('window_s, time_constant_s and hold_time_constant_s must be > 0')
+        if self.hysteresis_margin < 0.0 or self.min_saliency < 0.0:
+            raise ConfigError('hysteresis_margin and min_saliency must be >= 0')
+        if self.position_weight < 0.0 or self.orientation_weight < 0.0:
+            raise ConfigError('position_weight and orientation_weight must be >= 0')
+        if self.min_samples < 2:
+            raise ConfigError(f'min_samples must be >= 2, got {self.min_samples}')
+
+
+@dataclass(frozen=True)
+class SaliencyState:
+    """Saliency of every object known so far at ``stamp`` and the salient object (or None)."""
+
+    stamp: float
+    saliency: dict[str, float]
+    position_variance: dict[str, float]
+    orientation_variance: dict[str, float]
+    salient: str | None
+    switched: bool
+
+
+def weighted_variance(times: Array, values: Array, t_now: float, time_constant_s: float,
+                      detrend: bool) -> float:
+    """Trace of the recency-weighted covariance of ``values`` (N, D) sampled at ``times`` (N,),
+    about the weighted mean or, with ``detrend``, about the weighted straight line over time."""
+    w = np.exp(-(t_now - times) / time_constant_s)
+    sw = float(w.sum())
+    t_mean = float(w @ times) / sw
+    x_mean = (w @ values) / sw
+    residual = values - x_mean
+    if detrend:
+        dt = times - t_mean
+        stt = float(w @ (dt * dt))
+        if stt > 0.0:
+            slope = (w * dt) @ residual / stt
+            residual = residual - np.outer(dt, slope)
+    return float(w @ np.einsum('ij,ij->i', residual, residual)) / sw
+
+
+class SaliencyEstimator:
+    """Feeds on object observations over time and says which object is salient."""
+
+    def __init__(self, config: SaliencyConfig | None = None) -> None:
+        self.config = config or SaliencyConfig()
+        self._history: dict[str, deque[tuple[float, Array, Array]]] = {}
+        self._last_seen: dict[str, float] = {}
+        self._salient: str | None = None
+        self._held = 0.0
+        self._last_stamp: float | None = None
+
+    @property
+    def salient(self) -> str | None:
+        return self._salient
+
+    def reset(self) -> None:
+        self._history.clear()
+        self._last_seen.clear()
+        self._salient = None
+        self._held = 0.0
+        self._last_stamp = None
+
+    def update(
+        self, stamp: float, observations: Mapping[str, tuple[Array, Array]]
+    ) -> SaliencyState:
+        """Add the objects seen at ``stamp`` ({name: (position (3,), unit axis (3,))}) and return
+        the saliency of every object and the salient one after hysteresis."""
+        c = self.config
+        if self._last_stamp is not None and stamp < self._last_stamp - 1e-9:
+            self.reset()  # time went backwards (bag restarted): start over
+        for name, (position, axis) in observations.items():
+            history = self._history.setdefault(name, deque())
+            history.append((float(stamp), np.asarray(position, float), np.asarray(axis, float)))
+            self._last_seen[name] = float(stamp)
+        saliency: dict[str, float] = {}
+        var_pos: dict[str, float] = {}
+        var_ori: dict[str, float] = {}
+        for name, history in self._history.items():
+            while history and history[0][0] < stamp - c.window_s:
+                history.popleft()
+            if len(history) < c.min_samples:
+                var_pos[name] = var_ori[name] = saliency[name] = 0.0
+                continue
+            times = np.array([h[0] for h in history])
+            positions = np.array([h[1] for h in history])
+            axes = np.array([h[2] for h in history])
+            axes = axes * np.sign(axes @ axes[-1] + 1e-12)[:, None]  # one sign per window
+            var_pos[name] = weighted_variance(times, positions, stamp, c.time_constant_s,
+                                              c.detrend)
+            var_ori[name] = weighted_variance(times, axes, stamp, c.time_constant_s, c.detrend)
+            saliency[name] = (c.position_weight * var_pos[name]
+                              + c.orientation_weight * var_ori[name])
+        switched = self._apply_hysteresis(stamp, saliency)
+        self._last_stamp = float(stamp)
+        return SaliencyState(float(stamp), saliency, var_pos, var_ori, self._salient, switched)
+
+    def _apply_hysteresis(self, stamp: float, saliency: dict[str, float]) -> bool:
+        c = self.config
+        previous = self._salient
+        if previous is not None:
+            dt = 0.0 if self._last_stamp is None else max(stamp - self._last_stamp, 0.0)
+            self._held = max(saliency.get(previous, 0.0),
+                             self._held * math.exp(-dt / c.hold_time_constant_s))
+            if stamp - self._last_seen.get(previous, -math.inf) > c.lost_timeout_s:
+                self._salient, self._held = None, 0.0
+        candidates = {n: s for n, s in saliency.items() if n != self._salient}
+        if candidates:
+            best = max(candidates, key=lambda n: candidates[n])
+            threshold = max(c.min_saliency, (1.0 + c.hysteresis_margin) * self._held
+                            if self._salient is not None else c.min_saliency)
+            if candidates[best] > threshold:
+                self._salient, self._held = best, candidates[best]
+        return self._salient != previous
