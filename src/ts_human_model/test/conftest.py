@@ -1,0 +1,17 @@
+from pathlib import Path
+
+import pytest
+
+DATA = Path(__file__).parent / 'data'
+
+
+@pytest.fixture(scope='session')
+def model():
+    from ts_human_model.model import HumanModel
+
+    return HumanModel()
+
+
+@pytest.fixture(scope='session')
+def data_dir() -> Path:
+    return DATA

@@ -1,0 +1,110 @@
+"""``human_model`` node: /mocap/markers in; /human_model/joint_states and /human_model/costs out.
+
+Thin wrapper around :class:`ts_human_model.pipeline.HumanModelPipeline` (the offline tools call
+the same code). A malformed marker message or one whose labels do not match the marker map is
+dropped with a throttled warning; a frame with too few visible markers keeps the last solution
+and is flagged (costs status level WARN).
+"""
+
+from __future__ import annotations
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Int32
+from visualization_msgs.msg import MarkerArray
+
+from .conversions import costs_to_diagnostics, joint_state, markers_to_frame
+from .costs import CostSettings
+from .errors import HumanModelError
+from .ik import IKSettings
+from .model import HumanModel
+from .pipeline import HumanModelPipeline
+
+_PARAMETERS = {
+    'marker_map': ('plug_in_gait_upper_body',
+                   'marker map: a bundled name (plug_in_gait_upper_body, paper_relative) or a '
+                   'YAML file'),
+    'height_m': (1.8, 'teacher stature (m); segment lengths scale with it'),
+    'mass_kg': (81.4, 'teacher body mass (kg); segment masses scale with it'),
+    'effort_weight': (0.5, 'weight of the normalised effort in the combined cost'),
+    'discomfort_weight': (0.5, 'weight of the normalised discomfort in the combined cost'),
+    'important_threshold': (0.25, 'combined cost above which a still arm is important'),
+    'static_speed': (0.05, 'hand speed (m/s) below which an arm counts as held still'),
+    'speed_smoothing_s': (0.1, 'time constant (s) of the hand speed filter'),
+    'ik_iterations': (3, 'damped least-squares steps per frame (warm-started)'),
+    'ik_damping': (0.01, 'base damping lambda_0 (m) of the IK'),
+    'min_markers': (4, 'fewer visible mapped markers: hold the last solution'),
+}
+
+
+class HumanModelNode(Node):
+    """Marker IK and arm costs for every /mocap/markers frame."""
+
+    def __init__(self) -> None:
+        super().__init__('human_model')
+        p = {name: self.declare_parameter(name, default, ParameterDescriptor(
+            description=text)).value for name, (default, text) in _PARAMETERS.items()}
+        model = HumanModel(float(p['height_m']), float(p['mass_kg']))
+        self.pipeline = HumanModelPipeline(
+            model, str(p['marker_map']),
+            IKSettings(damping=float(p['ik_damping']), iterations=int(p['ik_iterations']),
+                       min_markers=int(p['min_markers'])),
+            CostSettings(float(p['effort_weight']), float(p['discomfort_weight']),
+                         float(p['important_threshold']), float(p['static_speed'])),
+            speed_smoothing_s=float(p['speed_smoothing_s']))
+        reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.joint_pub = self.create_publisher(JointState, '/human_model/joint_states', reliable)
+        self.costs_pub = self.create_publisher(DiagnosticArray, '/human_model/costs', reliable)
+        self.create_subscription(MarkerArray, '/mocap/markers', self.on_markers,
+                                 QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
+        self.create_subscription(Int32, '/demonstration/index', self.on_index, latched)
+        self.frames = 0
+        self.get_logger().info(
+            f'human_model ready: {len(model.joint_names)} joints, marker map '
+            f'{self.pipeline.marker_map.name} ({len(self.pipeline.marker_map.markers)} markers)')
+
+    def on_index(self, msg: Int32) -> None:
+        self.pipeline.reset()
+        self.get_logger().info(f'demonstration index {msg.data}: speed filter and warm start reset')
+
+    def on_markers(self, msg: MarkerArray) -> None:
+        try:
+            t, labels, positions = markers_to_frame(msg)
+            result = self.pipeline.process(t, labels, positions)
+        except HumanModelError as err:
+            self.get_logger().warning(f'dropped a /mocap/markers message: {err}',
+                                      throttle_duration_sec=5.0)
+            return
+        if result.held:
+            self.get_logger().warning(
+                f'frame at {t:.3f} s: only {result.ik.n_markers} mapped markers visible; '
+                'holding the last solution', throttle_duration_sec=5.0)
+        self.frames += 1
+        self.joint_pub.publish(joint_state(t, self.pipeline.model.joint_names,
+                                           self.pipeline.model.angles(result.ik.q)))
+        self.costs_pub.publish(costs_to_diagnostics(t, result.costs, result.held))
+
+
+def main(args: list[str] | None = None) -> None:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = HumanModelNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

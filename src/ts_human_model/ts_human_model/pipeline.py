@@ -1,0 +1,149 @@
+"""Frame-by-frame processing shared by the ``human_model`` node and the offline tools.
+
+Markers (labels + positions) -> marker IK -> per-arm effort, discomfort, combined cost, whether
+the arm is held still (hand speed below a threshold) and whether its posture is important.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from .costs import ArmCosts, CostModel, CostSettings
+from .errors import MarkerMapError
+from .ik import IKResult, IKSettings, MarkerIK
+from .kinematics import PointSet
+from .markers import MarkerMap, load_marker_map
+from .mocap_io import MocapRecording
+from .model import SIDES, HumanModel
+
+
+@dataclass
+class FrameResult:
+    """One processed frame: time (s), IK solution, costs per arm, hand positions and speeds."""
+
+    t: float
+    ik: IKResult
+    costs: dict[str, ArmCosts]
+    hand_positions: dict[str, NDArray[np.float64]]
+    hand_speeds: dict[str, float]
+
+    @property
+    def held(self) -> bool:
+        return self.ik.held
+
+
+@dataclass
+class SequenceResult:
+    """Arrays over a recording: times (F,), q (F, nq), residual_rms (F,), held (F,), and per arm
+    effort, discomfort, combined, static, important, hand position (F, 3)."""
+
+    times: NDArray[np.float64]
+    q: NDArray[np.float64]
+    residual_rms: NDArray[np.float64]
+    held: NDArray[np.bool_]
+    effort: dict[str, NDArray[np.float64]]
+    discomfort: dict[str, NDArray[np.float64]]
+    combined: dict[str, NDArray[np.float64]]
+    static: dict[str, NDArray[np.bool_]]
+    important: dict[str, NDArray[np.bool_]]
+    hand: dict[str, NDArray[np.float64]]
+
+
+class HumanModelPipeline:
+    """Marker IK plus costs with a per-arm stillness detector (exponentially smoothed speed)."""
+
+    def __init__(self, model: HumanModel | None = None, marker_map: MarkerMap | str | None = None,
+                 ik_settings: IKSettings | None = None,
+                 cost_settings: CostSettings | None = None, speed_smoothing_s: float = 0.1,
+                 max_gap_s: float = 0.5) -> None:
+        self.model = model or HumanModel()
+        if marker_map is None or isinstance(marker_map, str):
+            marker_map = load_marker_map(marker_map or 'plug_in_gait_upper_body',
+                                         set(self.model.segment_joint))
+        self.marker_map = marker_map
+        self.ik = MarkerIK(self.model, marker_map, ik_settings)
+        self.costs = CostModel(self.model, cost_settings)
+        self.speed_smoothing_s = speed_smoothing_s
+        self.max_gap_s = max_gap_s
+        hand_tip = (0.0, 0.0, -0.5 * self.model.body.lengths['hand_to_tip'])
+        self._hands = PointSet(self.model, [f'{p}_hand' for p in ('l', 'r')],
+                               np.array([hand_tip, hand_tip]))
+        self._data = self.model.model.createData()
+        self._label_cache: tuple[tuple[str, ...], list[int | None]] | None = None
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the warm start and the speed filter (a new recording or demonstration)."""
+        self.ik.reset()
+        self._last_t: float | None = None
+        self._last_hands: dict[str, NDArray[np.float64]] | None = None
+        self._speed = {side: 0.0 for side in SIDES}
+
+    def targets(self, labels: list[str], positions: NDArray[np.float64]) -> NDArray[np.float64]:
+        """(M, 3) IK targets in map order from recorded labels and (K, 3) positions."""
+        key = tuple(labels)
+        if self._label_cache is None or self._label_cache[0] != key:
+            self._label_cache = (key, self.marker_map.resolve(list(labels)))
+        index = self._label_cache[1]
+        positions = np.asarray(positions, dtype=float).reshape(-1, 3)
+        if len(positions) != len(labels):
+            raise MarkerMapError(f'{len(labels)} labels but {len(positions)} positions')
+        out = np.full((len(index), 3), np.nan)
+        for k, i in enumerate(index):
+            if i is not None:
+                out[k] = positions[i]
+        return out
+
+    def process(self, t: float, labels: list[str], positions: NDArray[np.float64]) -> FrameResult:
+        """IK and costs for one frame at time ``t`` (s); NaN positions count as missing."""
+        targets = self.targets(labels, positions)
+        if self._last_t is not None and t - self._last_t > self.max_gap_s:
+            self._last_hands = None  # a long gap: restart the speed filter, keep the warm start
+        ik = self.ik.solve(targets)
+        pin.forwardKinematics(self.model.model, self._data, ik.q)
+        hands_xyz = self._hands.positions(self._data)
+        hands = {'left': hands_xyz[0], 'right': hands_xyz[1]}
+        if self._last_hands is not None and self._last_t is not None and t > self._last_t:
+            dt = t - self._last_t
+            alpha = min(1.0, dt / max(self.speed_smoothing_s, 1e-9))
+            for side in SIDES:
+                raw = float(np.linalg.norm(hands[side] - self._last_hands[side]) / dt)
+                self._speed[side] += alpha * (raw - self._speed[side])
+        if not ik.held:
+            self._last_hands, self._last_t = hands, t
+        static = {side: self._last_t is not None and not ik.held
+                  and self._speed[side] < self.costs.settings.static_speed for side in SIDES}
+        costs = self.costs.arm_costs(ik.q, static)
+        return FrameResult(t, ik, costs, hands, dict(self._speed))
+
+    def process_recording(self, recording: MocapRecording,
+                          first: int = 0, last: int | None = None) -> SequenceResult:
+        """Run every frame of a recording (frames ``first``..``last``-1) from a fresh start."""
+        self.reset()
+        frames = range(first, recording.n_frames if last is None else last)
+        results = [self.process(float(k / recording.rate_hz), recording.labels,
+                                recording.positions[k]) for k in frames]
+        return collect(results)
+
+
+def collect(results: list[FrameResult]) -> SequenceResult:
+    """Stack frame results into arrays."""
+    def per_arm(fn: object) -> dict[str, NDArray]:
+        return {side: np.array([fn(r.costs[side]) for r in results]) for side in SIDES}
+
+    return SequenceResult(
+        times=np.array([r.t for r in results]),
+        q=np.array([r.ik.q for r in results]),
+        residual_rms=np.array([r.ik.residual_rms for r in results]),
+        held=np.array([r.held for r in results]),
+        effort=per_arm(lambda c: c.effort),
+        discomfort=per_arm(lambda c: c.discomfort),
+        combined=per_arm(lambda c: c.combined),
+        static=per_arm(lambda c: c.static),
+        important=per_arm(lambda c: c.important),
+        hand={side: np.array([r.hand_positions[side] for r in results]) for side in SIDES},
+    )
