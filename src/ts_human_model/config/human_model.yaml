@@ -7,7 +7,7 @@ human_model:
     discomfort_weight: 0.5
     important_threshold: 0.25
     static_speed: 0.05
-    speed_smoothing_s: 0.1
+    speed_window_s: 0.2
     ik_iterations: 3
     ik_damping: 0.01
     min_markers: 4

@@ -35,7 +35,7 @@ _PARAMETERS = {
     'discomfort_weight': (0.5, 'weight of the normalised discomfort in the combined cost'),
     'important_threshold': (0.25, 'combined cost above which a still arm is important'),
     'static_speed': (0.05, 'hand speed (m/s) below which an arm counts as held still'),
-    'speed_smoothing_s': (0.1, 'time constant (s) of the hand speed filter'),
+    'speed_window_s': (0.2, 'window (s) over which the hand speed is measured'),
     'ik_iterations': (3, 'damped least-squares steps per frame (warm-started)'),
     'ik_damping': (0.01, 'base damping lambda_0 (m) of the IK'),
     'min_markers': (4, 'fewer visible mapped markers: hold the last solution'),
@@ -56,7 +56,7 @@ class HumanModelNode(Node):
                        min_markers=int(p['min_markers'])),
             CostSettings(float(p['effort_weight']), float(p['discomfort_weight']),
                          float(p['important_threshold']), float(p['static_speed'])),
-            speed_smoothing_s=float(p['speed_smoothing_s']))
+            speed_window_s=float(p['speed_window_s']))
         reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)

@@ -6,6 +6,7 @@ the arm is held still (hand speed below a threshold) and whether its posture is 
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,11 +55,15 @@ class SequenceResult:
 
 
 class HumanModelPipeline:
-    """Marker IK plus costs with a per-arm stillness detector (exponentially smoothed speed)."""
+    """Marker IK plus costs with a per-arm stillness detector.
+
+    The hand speed is the displacement of the model's hand over the last ``speed_window_s``
+    seconds divided by that time (robust to marker noise, unlike a frame-to-frame difference).
+    """
 
     def __init__(self, model: HumanModel | None = None, marker_map: MarkerMap | str | None = None,
                  ik_settings: IKSettings | None = None,
-                 cost_settings: CostSettings | None = None, speed_smoothing_s: float = 0.1,
+                 cost_settings: CostSettings | None = None, speed_window_s: float = 0.2,
                  max_gap_s: float = 0.5) -> None:
         self.model = model or HumanModel()
         if marker_map is None or isinstance(marker_map, str):
@@ -67,7 +72,7 @@ class HumanModelPipeline:
         self.marker_map = marker_map
         self.ik = MarkerIK(self.model, marker_map, ik_settings)
         self.costs = CostModel(self.model, cost_settings)
-        self.speed_smoothing_s = speed_smoothing_s
+        self.speed_window_s = speed_window_s
         self.max_gap_s = max_gap_s
         hand_tip = (0.0, 0.0, -0.5 * self.model.body.lengths['hand_to_tip'])
         self._hands = PointSet(self.model, [f'{p}_hand' for p in ('l', 'r')],
@@ -79,9 +84,8 @@ class HumanModelPipeline:
     def reset(self) -> None:
         """Forget the warm start and the speed filter (a new recording or demonstration)."""
         self.ik.reset()
-        self._last_t: float | None = None
-        self._last_hands: dict[str, NDArray[np.float64]] | None = None
-        self._speed = {side: 0.0 for side in SIDES}
+        self._history: deque[tuple[float, NDArray[np.float64]]] = deque()
+        self._speed = {side: float('nan') for side in SIDES}
 
     def targets(self, labels: list[str], positions: NDArray[np.float64]) -> NDArray[np.float64]:
         """(M, 3) IK targets in map order from recorded labels and (K, 3) positions."""
@@ -101,22 +105,24 @@ class HumanModelPipeline:
     def process(self, t: float, labels: list[str], positions: NDArray[np.float64]) -> FrameResult:
         """IK and costs for one frame at time ``t`` (s); NaN positions count as missing."""
         targets = self.targets(labels, positions)
-        if self._last_t is not None and t - self._last_t > self.max_gap_s:
-            self._last_hands = None  # a long gap: restart the speed filter, keep the warm start
+        if self._history and not 0.0 < t - self._history[-1][0] <= self.max_gap_s:
+            self._history.clear()  # a gap or a jump back in time: restart the speed estimate
         ik = self.ik.solve(targets)
         pin.forwardKinematics(self.model.model, self._data, ik.q)
         hands_xyz = self._hands.positions(self._data)
         hands = {'left': hands_xyz[0], 'right': hands_xyz[1]}
-        if self._last_hands is not None and self._last_t is not None and t > self._last_t:
-            dt = t - self._last_t
-            alpha = min(1.0, dt / max(self.speed_smoothing_s, 1e-9))
-            for side in SIDES:
-                raw = float(np.linalg.norm(hands[side] - self._last_hands[side]) / dt)
-                self._speed[side] += alpha * (raw - self._speed[side])
         if not ik.held:
-            self._last_hands, self._last_t = hands, t
-        static = {side: self._last_t is not None and not ik.held
-                  and self._speed[side] < self.costs.settings.static_speed for side in SIDES}
+            self._history.append((t, hands_xyz))
+            while len(self._history) > 2 and t - self._history[1][0] >= self.speed_window_s:
+                self._history.popleft()
+            t0, old = self._history[0]
+            if t - t0 >= 0.5 * self.speed_window_s:
+                speeds = np.linalg.norm(hands_xyz - old, axis=1) / (t - t0)
+                self._speed = {'left': float(speeds[0]), 'right': float(speeds[1])}
+            else:
+                self._speed = {side: float('nan') for side in SIDES}
+        static = {side: not ik.held and bool(self._speed[side] < self.costs.settings.static_speed)
+                  for side in SIDES}
         costs = self.costs.arm_costs(ik.q, static)
         return FrameResult(t, ik, costs, hands, dict(self._speed))
 
