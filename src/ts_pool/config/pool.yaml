@@ -1,0 +1,8 @@
+pool:
+  ros__parameters:
+    dt: 0.05
+    max_gap_s: 0.5
+    min_duration_s: 0.2
+    objects: ['']
+    role_spaces: true
+    finalize_after_s: 2.0

@@ -1,0 +1,135 @@
+"""``pool`` node: segments ``/tracker/objects`` by ``/demonstration/index`` and publishes the
+task-space pool (``/task_space_pool/demonstrations``, ``/task_space_pool/description``).
+
+Every time a demonstration closes (index changes, or no observation for ``finalize_after_s``),
+the pool is rebuilt from all demonstrations so far and re-published (latched). Bad input is
+logged (throttled) and dropped; the node keeps running.
+"""
+
+from __future__ import annotations
+
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Int32, String
+from trajectory_msgs.msg import JointTrajectory
+from visualization_msgs.msg import MarkerArray
+
+from .conversions import pool_to_messages, tracker_objects
+from .demonstration import RawDemonstration, Segmenter
+from .errors import PoolError
+from .pool import PoolConfig, build_pool
+from .resampling import ResampleConfig
+
+
+def latched(depth: int) -> QoSProfile:
+    """Reliable, transient local, keep last ``depth``."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+RELIABLE_50 = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=50,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)
+
+
+class PoolNode(Node):
+    """Thin node around :class:`Segmenter` and :func:`build_pool`."""
+
+    def __init__(self) -> None:
+        super().__init__('pool')
+
+        def param(name: str, default: object, text: str) -> object:
+            return self.declare_parameter(
+                name, default, ParameterDescriptor(description=text)).value
+
+        dt = float(param('dt', 0.05, 'uniform grid step of the pool (s)'))
+        max_gap = float(param('max_gap_s', 0.5,
+                              'longest tracking gap that is interpolated (s); longer rejects'))
+        min_dur = float(param('min_duration_s', 0.2, 'shortest demonstration kept (s)'))
+        objects = [o for o in param('objects', [''], 'objects to use (empty: all seen)') if o]
+        roles = bool(param('role_spaces', True, 'build the salient/other role-based spaces'))
+        self._finalize_after = float(param(
+            'finalize_after_s', 2.0,
+            'close an open demonstration after this long without observations (0: never)'))
+        self._config = PoolConfig(resample=ResampleConfig(dt, max_gap, min_dur),
+                                  role_spaces=roles, objects=tuple(objects))
+        self._segmenter = Segmenter()
+        self._demos: list[RawDemonstration] = []
+        self._last_observation = self.get_clock().now()
+        self._pub_demos = self.create_publisher(
+            JointTrajectory, '/task_space_pool/demonstrations', latched(100))
+        self._pub_desc = self.create_publisher(String, '/task_space_pool/description', latched(1))
+        self.create_subscription(MarkerArray, '/tracker/objects', self._on_objects, RELIABLE_50)
+        self.create_subscription(String, '/attention/salient_object', self._on_salient,
+                                 latched(1))
+        self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
+        if self._finalize_after > 0:
+            self.create_timer(min(0.5, self._finalize_after / 2), self._on_timer)
+        self.get_logger().info(f'pool ready (dt {dt} s, max gap {max_gap} s)')
+
+    def _on_objects(self, msg: MarkerArray) -> None:
+        try:
+            stamp, observations = tracker_objects(msg)
+        except Exception as err:
+            self.get_logger().warning(f'dropped /tracker/objects message: {err}',
+                                      throttle_duration_sec=5.0)
+            return
+        self._last_observation = self.get_clock().now()
+        self._segmenter.observe(stamp, observations)
+
+    def _on_salient(self, msg: String) -> None:
+        self._segmenter.salient(msg.data)
+
+    def _on_index(self, msg: Int32) -> None:
+        self._add(self._segmenter.index(int(msg.data)))
+
+    def _on_timer(self) -> None:
+        if self._segmenter.current_length == 0:
+            return
+        idle = (self.get_clock().now() - self._last_observation).nanoseconds * 1e-9
+        if idle >= self._finalize_after:
+            index = self._segmenter.current_index
+            self.get_logger().info(f'demonstration {index}: no observation for {idle:.1f} s, '
+                                   'closing it')
+            self._add(self._segmenter.finish())
+
+    def _add(self, demo: RawDemonstration | None) -> None:
+        if demo is None:
+            return
+        self._demos = [d for d in self._demos if d.index != demo.index] + [demo]
+        self.get_logger().info(f'demonstration {demo.index} closed: {demo.times.size} frames, '
+                               f'salient {demo.salient}')
+        try:
+            pool = build_pool(self._demos, self._config)
+        except PoolError as err:
+            self.get_logger().warning(f'pool not published: {err}', throttle_duration_sec=2.0)
+            return
+        for index, reason in pool.rejected:
+            self.get_logger().warning(f'demonstration {index} rejected: {reason}')
+        trajectories, description = pool_to_messages(pool)
+        for msg in trajectories:
+            self._pub_demos.publish(msg)
+        self._pub_desc.publish(description)
+        self.get_logger().info(
+            f'pool published: {len(pool.demonstrations)} demonstrations, '
+            f'{len(pool.task_spaces)} task spaces, {len(pool.dimension_names)} dimensions')
+
+
+def main(args: list[str] | None = None) -> None:
+    rclpy.init(args=args)
+    node = PoolNode()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()
