@@ -121,8 +121,9 @@ class KineticCriterion:
         for space in pool.task_spaces:
             arms = self._arms(list(_objects(space, pool)))
             if arms:
-                value = np.nanmean(np.stack([per_arm[s] for s in arms]), axis=0) \
-                    if len(arms) > 1 else per_arm[arms[0]]
+                stack = np.stack([per_arm[s] for s in arms])
+                n = np.isfinite(stack).sum(axis=0)
+                value = np.where(n > 0, np.nansum(stack, axis=0) / np.maximum(n, 1), np.nan)
                 out[:, col:col + len(space.dims)] = value[:, None]
             col += len(space.dims)
         return out

@@ -153,3 +153,31 @@ def collect(results: list[FrameResult]) -> SequenceResult:
         important=per_arm(lambda c: c.important),
         hand={side: np.array([r.hand_positions[side] for r in results]) for side in SIDES},
     )
+
+
+HAND_OBJECTS = {'left': 'left_hand', 'right': 'right_hand'}
+
+
+def hand_observations(model: HumanModel, sequence: SequenceResult,
+                      names: dict[str, str] | None = None,
+                      ) -> tuple[dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]]]:
+    """The hands as pool objects: positions (N, 3) and orientations (N, 4, x y z w) per name.
+
+    The orientation's local z axis is the hand's long axis pointing from the fingers to the
+    wrist (up in the rest posture, as docs/topics.md asks of object principal axes).
+    """
+    names = names or HAND_OBJECTS
+    data = model.model.createData()
+    positions = {names[s]: np.asarray(sequence.hand[s], dtype=float) for s in SIDES}
+    quats = {names[s]: np.zeros((len(sequence.q), 4)) for s in SIDES}
+    for k, q in enumerate(sequence.q):
+        pin.forwardKinematics(model.model, data, q)
+        for side in SIDES:
+            R = data.oMi[model.segment_joint[f'{side[0]}_hand']].rotation
+            quats[names[side]][k] = pin.Quaternion(R).coeffs()
+    held = np.asarray(sequence.held, dtype=bool)
+    for name in positions:
+        positions[name] = positions[name].copy()
+        positions[name][held] = np.nan
+        quats[name][held] = np.nan
+    return positions, quats
