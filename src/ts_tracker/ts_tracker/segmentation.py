@@ -60,18 +60,21 @@ class ObjectColour:
 @dataclass(frozen=True)
 class SegmentationConfig:
     """How a view is segmented: downscale factor, morphology kernel (coarse pixels), ROI margin
-    (full-resolution pixels) and the number of candidate blobs kept per object."""
+    (full-resolution pixels), the number of candidate blobs kept per object and the half width of
+    the saturation/value ramp of the soft full-resolution membership (0 = binary mask)."""
 
     downscale: int = 2
     morphology_kernel: int = 3
     roi_margin_px: int = 4
     max_candidates: int = 3
+    edge_ramp: float = 0.0
 
     def __post_init__(self) -> None:
         if self.downscale not in (1, 2, 4):
             raise ConfigError(f'downscale must be 1, 2 or 4, got {self.downscale}')
-        if self.morphology_kernel < 0 or self.roi_margin_px < 0 or self.max_candidates < 1:
-            raise ConfigError('morphology_kernel and roi_margin_px must be >= 0, '
+        if (self.morphology_kernel < 0 or self.roi_margin_px < 0 or self.max_candidates < 1
+                or self.edge_ramp < 0.0):
+            raise ConfigError('morphology_kernel, roi_margin_px and edge_ramp must be >= 0, '
                               'max_candidates >= 1')
 
 
@@ -114,9 +117,29 @@ def threshold(hsv: NDArray[np.uint8], ranges: Sequence[HsvRange]) -> NDArray[np.
     return mask
 
 
-def blob_from_mask(mask: NDArray[np.uint8], offset: tuple[int, int]) -> Blob | None:
-    """Centroid, area and principal axis of a 0/255 mask whose top-left pixel is ``offset``."""
-    m = cv2.moments(mask, binaryImage=True)
+def soft_membership(
+    hsv: NDArray[np.uint8], ranges: Sequence[HsvRange], ramp: float
+) -> NDArray[np.float32]:
+    """Per-pixel membership in [0, 1]: hue inside a range, saturation and value ramping from 0 at
+    ``lower - ramp`` to 1 at ``lower + ramp``. Edge pixels that mix object and background get a
+    fractional weight, so the centroid does not jump with the threshold (sub-pixel edges)."""
+    h = hsv[:, :, 0]
+    sat = hsv[:, :, 1].astype(np.float32)
+    val = hsv[:, :, 2].astype(np.float32)
+    out = np.zeros(h.shape, np.float32)
+    for lo, hi in ranges:
+        hue = (h >= lo[0]) & (h <= hi[0]) & (hsv[:, :, 1] <= hi[1]) & (hsv[:, :, 2] <= hi[2])
+        w_s = np.clip((sat - (lo[1] - ramp)) * (0.5 / ramp), 0.0, 1.0)
+        w_v = np.clip((val - (lo[2] - ramp)) * (0.5 / ramp), 0.0, 1.0)
+        np.maximum(out, hue * w_s * w_v, out=out)
+    return out
+
+
+def blob_from_mask(mask: NDArray, offset: tuple[int, int]) -> Blob | None:
+    """Centroid, area and principal axis of a mask whose top-left pixel is ``offset``: a 0/255
+    uint8 mask, or float32 weights in [0, 1] (weighted moments)."""
+    binary = mask.dtype == np.uint8
+    m = cv2.moments(mask, binaryImage=binary)
     area = m['m00']
     if area <= 0.0:
         return None
@@ -131,7 +154,9 @@ def blob_from_mask(mask: NDArray[np.uint8], offset: tuple[int, int]) -> Blob | N
     axis = np.array([math.cos(theta), math.sin(theta)])
     if axis[1] > 0 or (axis[1] == 0 and axis[0] < 0):  # canonical sign: pointing up in the image
         axis = -axis
-    ys, xs = np.nonzero(mask)
+    ys, xs = np.nonzero(mask if binary else mask >= 0.5)
+    if xs.size == 0:
+        return None
     along = (xs + (offset[0] - cu)) * axis[0] + (ys + (offset[1] - cv)) * axis[1]
     bbox = (int(xs.min()) + offset[0], int(ys.min()) + offset[1],
             int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1))
@@ -208,10 +233,15 @@ class ViewSegmenter:
         x, y, w, h = cv2.boundingRect(contour)
         u0, v0 = max(x * s - margin, 0), max(y * s - margin, 0)
         u1, v1 = min((x + w) * s + margin, width), min((y + h) * s + margin, height)
-        fine = threshold(cv2.cvtColor(image_bgr[v0:v1, u0:u1], cv2.COLOR_BGR2HSV), obj.hsv_ranges)
+        hsv = cv2.cvtColor(image_bgr[v0:v1, u0:u1], cv2.COLOR_BGR2HSV)
         # other pixels of the same colour in the box belong to another blob: mask them out
-        support = np.zeros_like(fine)
+        support = np.zeros(hsv.shape[:2], np.uint8)
         scaled = (contour * s + (s // 2 - u0, s // 2 - v0)).astype(np.int32)
         cv2.drawContours(support, [scaled], 0, 255, thickness=cv2.FILLED)
         cv2.drawContours(support, [scaled], 0, 255, thickness=2 * (s + margin) + 1)
-        return blob_from_mask(cv2.bitwise_and(fine, support), (u0, v0))
+        ramp = self.config.edge_ramp
+        if ramp > 0.0:
+            weights = soft_membership(hsv, obj.hsv_ranges, ramp)
+            weights[support == 0] = 0.0
+            return blob_from_mask(weights, (u0, v0))
+        return blob_from_mask(cv2.bitwise_and(threshold(hsv, obj.hsv_ranges), support), (u0, v0))

@@ -1,0 +1,173 @@
+"""The tracking pipeline shared by the ``tracker`` node and the offline ``track_bag`` (no ROS).
+
+It takes the inputs in arrival order - camera calibrations, head joint states, left and right
+images with their stamps - pairs the views by stamp, waits until the head state at the image
+stamp is known (interpolated between joint states), runs :class:`StereoTracker` and feeds the
+saliency estimator. Every refused input raises a :class:`~ts_tracker.errors.TrackerError` whose
+message names the problem; the caller (node: throttled warning; offline: counted) drops it.
+Problems found later, when a waiting pair is tracked, are collected by ``take_errors``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ts_tracker.camera_model import PinholeCamera, StereoRig
+from ts_tracker.errors import CameraInfoError, HeadStateError, ImageError, TrackerError
+from ts_tracker.head_state import HeadStateBuffer
+from ts_tracker.saliency import SaliencyConfig, SaliencyEstimator, SaliencyState
+from ts_tracker.tracker import FrameResult, StereoTracker, TrackerConfig
+
+
+def ns_to_seconds(ns: int) -> float:
+    """Integer nanoseconds -> float seconds, computed exactly as ``stamp_to_seconds`` does for a
+    builtin_interfaces/Time (so stamps of the same instant compare equal)."""
+    return float(ns // 1_000_000_000) + 1e-9 * float(ns % 1_000_000_000)
+
+
+@dataclass(frozen=True)
+class PipelineConfig:
+    tracker: TrackerConfig = field(default_factory=TrackerConfig)
+    saliency: SaliencyConfig = field(default_factory=SaliencyConfig)
+    head_horizon_s: float = 3.0
+    max_head_extrapolation_s: float = 0.1
+    max_pending_pairs: int = 3
+    pair_timeout_s: float = 1.0
+
+
+@dataclass(frozen=True)
+class PipelineOutput:
+    """One tracked stereo pair: the frame result, the saliency after it and the head pose used."""
+
+    frame: FrameResult
+    saliency: SaliencyState
+    pan: float
+    tilt: float
+
+
+class TrackingPipeline:
+    """Stateful tracker front end: feed inputs, collect :class:`PipelineOutput` for each pair."""
+
+    def __init__(self, config: PipelineConfig | None = None) -> None:
+        self.config = config or PipelineConfig()
+        self.head = HeadStateBuffer(self.config.head_horizon_s,
+                                    self.config.max_head_extrapolation_s)
+        self.saliency = SaliencyEstimator(self.config.saliency)
+        self._cameras: dict[str, PinholeCamera] = {}
+        self._tracker: StereoTracker | None = None
+        self._views: dict[int, dict[str, NDArray[np.uint8]]] = {}
+        self._pending: list[tuple[int, NDArray[np.uint8], NDArray[np.uint8]]] = []
+        self._errors: list[TrackerError] = []
+
+    def take_errors(self) -> list[TrackerError]:
+        """Problems of pairs dropped while tracking since the last call (e.g. no head state)."""
+        errors, self._errors = self._errors, []
+        return errors
+
+    @property
+    def tracker(self) -> StereoTracker | None:
+        return self._tracker
+
+    def set_camera(self, side: str, camera: PinholeCamera) -> None:
+        """Calibration of the ``left`` or ``right`` camera (from its CameraInfo)."""
+        if side not in ('left', 'right'):
+            raise ValueError(f"side must be 'left' or 'right', got {side!r}")
+        known = self._cameras.get(side)
+        if known is not None and _same_camera(known, camera):
+            return
+        self._cameras[side] = camera
+        if len(self._cameras) == 2:
+            try:
+                rig = StereoRig(self._cameras['left'], self._cameras['right'])
+            except ValueError as err:
+                self._tracker = None
+                raise CameraInfoError(f'camera infos are not a rectified stereo pair: {err}') \
+                    from err
+            if self._tracker is None:
+                self._tracker = StereoTracker(rig, self.config.tracker)
+            else:
+                self._tracker = self._tracker.with_rig(rig)
+
+    def add_head_state(self, stamp: float, pan: float, tilt: float) -> list[PipelineOutput]:
+        """A head joint state; returns the pairs that were waiting for it."""
+        self.head.add(stamp, pan, tilt)
+        ready = [p for p in self._pending if ns_to_seconds(p[0]) <= stamp]
+        self._pending = [p for p in self._pending if ns_to_seconds(p[0]) > stamp]
+        return [out for p in ready if (out := self._track(*p)) is not None]
+
+    def add_image(
+        self, side: str, stamp_ns: int, image: NDArray[np.uint8]
+    ) -> list[PipelineOutput]:
+        """One view at ``stamp_ns``; returns the pairs tracked as a result (0, 1 or more).
+
+        Raises ImageError (size does not match the camera info) or CameraInfoError (no camera
+        info yet); the image is dropped.
+        """
+        camera = self._cameras.get(side)
+        if camera is None:
+            raise CameraInfoError(f'no camera info for the {side} camera yet: image dropped')
+        if image.ndim != 3 or image.shape[0] == 0 or image.shape[1] == 0:
+            raise ImageError(f'{side} image is empty or not a colour image ({image.shape})')
+        if image.shape[1] != camera.width or image.shape[0] != camera.height:
+            raise ImageError(
+                f'{side} image is {image.shape[1]}x{image.shape[0]} but its camera info says '
+                f'{camera.width}x{camera.height}'
+            )
+        views = self._views.setdefault(int(stamp_ns), {})
+        views[side] = image
+        horizon = int(stamp_ns - self.config.pair_timeout_s * 1e9)
+        for old in [s for s in self._views if s < horizon]:
+            del self._views[old]
+        if len(views) < 2:
+            return []
+        del self._views[int(stamp_ns)]
+        self._pending.append((int(stamp_ns), views['left'], views['right']))
+        self._pending.sort(key=lambda p: p[0])
+        outputs = []
+        while self._pending:
+            stamp = ns_to_seconds(self._pending[0][0])
+            covered = len(self.head) > 0 and self.head_latest() >= stamp
+            if not covered and len(self._pending) <= self.config.max_pending_pairs:
+                break
+            out = self._track(*self._pending.pop(0))
+            if out is not None:
+                outputs.append(out)
+        return outputs
+
+    def flush(self) -> list[PipelineOutput]:
+        """Track every waiting pair with the head states there are (end of a bag)."""
+        pending, self._pending = self._pending, []
+        return [out for p in pending if (out := self._track(*p)) is not None]
+
+    def head_latest(self) -> float:
+        return self.head._t[-1]
+
+    def _track(self, stamp_ns: int, left: NDArray[np.uint8],
+               right: NDArray[np.uint8]) -> PipelineOutput | None:
+        stamp = ns_to_seconds(stamp_ns)
+        if self._tracker is None:
+            self._errors.append(CameraInfoError('no rectified stereo calibration yet: pair '
+                                                'dropped'))
+            return None
+        try:
+            pan, tilt = self.head.at(stamp)
+            frame = self._tracker.process(stamp, left, right, pan, tilt)
+        except HeadStateError as err:
+            self._errors.append(HeadStateError(f'pair at t={stamp:.3f} dropped: {err}'))
+            return None
+        except TrackerError as err:
+            self._errors.append(err)
+            return None
+        saliency = self.saliency.update(
+            stamp, {n: (p.position, p.axis) for n, p in frame.objects.items()}
+        )
+        return PipelineOutput(frame, saliency, pan, tilt)
+
+
+def _same_camera(a: PinholeCamera, b: PinholeCamera) -> bool:
+    return (a.width, a.height) == (b.width, b.height) and all(
+        np.array_equal(getattr(a, k), getattr(b, k)) for k in ('K', 'D', 'R', 'P')
+    )
