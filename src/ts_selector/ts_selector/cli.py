@@ -36,6 +36,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help='conflict test')
     p.add_argument('--blending', choices=('eq7', 'eq8'), default='eq8',
                    help='Task Blending Matrix by eq. 7 (variance) or eq. 8 (all criteria)')
+    p.add_argument('--objects', default='',
+                   help='comma-separated object names to use (default: every object seen)')
     p.add_argument('--orientation-length', type=float, default=0.1,
                    help='metres per radian when comparing orientations with positions')
     return p
@@ -61,7 +63,9 @@ def format_table(result: SelectionResult) -> str:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        pool_config = PoolConfig(resample=ResampleConfig(dt=args.dt, max_gap_s=args.max_gap))
+        objects = tuple(o.strip() for o in args.objects.split(',') if o.strip())
+        pool_config = PoolConfig(resample=ResampleConfig(dt=args.dt, max_gap_s=args.max_gap),
+                                 objects=objects)
         config = SelectionConfig(
             min_score=args.min_score, relative_threshold=args.relative_threshold,
             conflict_method=args.conflicts, blending=args.blending,

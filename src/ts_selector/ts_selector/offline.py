@@ -89,10 +89,40 @@ def _track_and_segment(path: Path, progress: Callable[[str], None] | None,
     if progress:
         progress(f'tracking the stereo images of {path}')
     try:
-        messages = track_bag(path)
+        tracked = track_bag(path)
     except Exception as err:  # the tracker's own errors carry their message
         raise InputError(f'tracking {path} failed: {err}') from None
-    return _segment_messages(messages)
+    return segment_tracked(tracked)
+
+
+def segment_tracked(tracked: Any) -> list[RawDemonstration]:
+    """Demonstrations from a ``ts_tracker.offline.TrackedBag``: its frames, salient decisions
+    and segments merged in time order (at equal times: index, then salient, then frames) into
+    the same Segmenter."""
+    events: list[tuple[float, int, Any]] = []
+    for seg in tracked.segments:
+        events.append((seg.start_s, 0, seg.index))
+        events.append((seg.end_s, 0, -1))
+    for stamp, name in tracked.salient:
+        events.append((stamp, 1, name or ''))
+    for stamp, observations in tracked.frames:
+        events.append((stamp, 2, observations))
+    events.sort(key=lambda e: (e[0], e[1]))
+    seg_ = Segmenter()
+    demos: list[RawDemonstration] = []
+    for stamp, kind, value in events:
+        if kind == 0:
+            closed = seg_.index(int(value))
+            if closed is not None:
+                demos.append(closed)
+        elif kind == 1:
+            seg_.salient(str(value))
+        else:
+            seg_.observe(stamp, value)
+    last = seg_.finish()
+    if last is not None:
+        demos.append(last)
+    return demos
 
 
 def demonstrations_from_bags(paths: Sequence[str | Path],

@@ -1,0 +1,153 @@
+"""``selector`` node: runs the task space selector on the latched pool topics.
+
+Subscribes ``/task_space_pool/demonstrations`` and ``/task_space_pool/description``; whenever the
+description and one trajectory per listed demonstration (with the described dimensions) are
+there and differ from what was last processed, it rebuilds the pool (``ts_pool.conversions``),
+runs ``ts_selector.selection.select`` and publishes ``/task_space_selector/scores``
+(DiagnosticArray), ``/task_space_selector/selection`` (String, YAML list) and
+``/task_space_selector/blending`` (JointTrajectory), all latched. Bad input is logged
+(throttled) and dropped; the node keeps running.
+"""
+
+from __future__ import annotations
+
+import hashlib
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Header, String
+from trajectory_msgs.msg import JointTrajectory
+
+from ts_pool.conversions import messages_to_pool, parse_description, trajectory_index
+from ts_pool.errors import PoolError
+
+from .conversions import result_to_blending, result_to_scores, result_to_selection
+from .criteria import AttentionCriterion, VarianceConfig, VarianceCriterion
+from .errors import SelectorError
+from .selection import SelectionConfig, select
+
+
+def latched(depth: int) -> QoSProfile:
+    """Reliable, transient local, keep last ``depth``."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class SelectorNode(Node):
+    """Thin node around :func:`ts_selector.selection.select`."""
+
+    def __init__(self) -> None:
+        super().__init__('selector')
+
+        def param(name: str, default: object, text: str) -> object:
+            return self.declare_parameter(
+                name, default, ParameterDescriptor(description=text)).value
+
+        variance = VarianceConfig(
+            orientation_length_m=float(param('orientation_length_m', 0.1,
+                                             'metres per radian when comparing units')),
+            noise_floor_m=float(param('noise_floor_m', 0.005, 'eps of the variance score (m)')),
+            static_threshold_m=float(param('static_threshold_m', 0.05,
+                                           'a task space moving less is static (m)')),
+            motion_window=int(param('motion_window', 7, 'smoothing window for motion (samples)')),
+            trim_fraction=float(param('trim_fraction', 0.25,
+                                      'fraction of largest DTW path steps left out')),
+            w_max=float(param('w_max', 1.0, 'w_i^max of eq. 7')),
+            sigma_max_m=float(param('sigma_max_m', 0.05, 'sigma_i^max of eq. 7 (m)')),
+        )
+        self._config = SelectionConfig(
+            min_score=float(param('min_score', 0.6, 'lowest selectable combined score')),
+            relative_threshold=float(param('relative_threshold', 0.6,
+                                           'lowest selectable score as a fraction of the best')),
+            conflict_method=str(param('conflict_method', 'jacobian',
+                                      "'jacobian' (stacked task Jacobian rank) or 'predefined'")),
+            blending=str(param('blending', 'eq8', "'eq7' (variance only) or 'eq8' (all)")),
+            variance=variance,
+        )
+        self._criteria = [
+            VarianceCriterion(float(param('variance_weight', 1.0, 'weight of variance'))),
+            AttentionCriterion(float(param('attention_weight', 0.5, 'weight of attention'))),
+        ]
+        self._trajectories: dict[int, JointTrajectory] = {}
+        self._description: String | None = None
+        self._done_key = ''
+        self._pub_scores = self.create_publisher(
+            DiagnosticArray, '/task_space_selector/scores', latched(1))
+        self._pub_selection = self.create_publisher(
+            String, '/task_space_selector/selection', latched(1))
+        self._pub_blending = self.create_publisher(
+            JointTrajectory, '/task_space_selector/blending', latched(1))
+        self.create_subscription(JointTrajectory, '/task_space_pool/demonstrations',
+                                 self._on_trajectory, latched(100))
+        self.create_subscription(String, '/task_space_pool/description', self._on_description,
+                                 latched(1))
+        self.get_logger().info('selector ready')
+
+    def _on_trajectory(self, msg: JointTrajectory) -> None:
+        try:
+            self._trajectories[trajectory_index(msg)] = msg
+        except PoolError as err:
+            self.get_logger().warning(f'dropped pool trajectory: {err}',
+                                      throttle_duration_sec=5.0)
+            return
+        self._try_select()
+
+    def _on_description(self, msg: String) -> None:
+        self._description = msg
+        self._try_select()
+
+    def _key(self, desc: dict) -> str | None:
+        h = hashlib.sha256(self._description.data.encode())  # type: ignore[union-attr]
+        dims = sum(len(e.get('dims', [])) for e in desc['task_spaces'])
+        for index in desc['demonstrations']:
+            msg = self._trajectories.get(int(index))
+            if msg is None or len(msg.joint_names) != dims:
+                return None
+            h.update(f'{index}:{len(msg.points)}:{id(msg)}'.encode())
+        return h.hexdigest()
+
+    def _try_select(self) -> None:
+        if self._description is None:
+            return
+        try:
+            desc = parse_description(self._description)
+            key = self._key(desc)
+            if key is None or key == self._done_key:
+                return
+            pool = messages_to_pool(self._trajectories, desc)
+        except PoolError as err:
+            self.get_logger().warning(f'pool not usable: {err}', throttle_duration_sec=5.0)
+            return
+        self._done_key = key
+        try:
+            result = select(pool, self._criteria, self._config)
+        except SelectorError as err:
+            self.get_logger().warning(f'no selection: {err}', throttle_duration_sec=5.0)
+            return
+        header = Header(stamp=self.get_clock().now().to_msg(), frame_id='task_space_pool')
+        self._pub_scores.publish(result_to_scores(result, header))
+        self._pub_selection.publish(result_to_selection(result))
+        self._pub_blending.publish(result_to_blending(result, header))
+        self.get_logger().info(
+            f'selected {result.selected} from {len(pool.demonstrations)} demonstrations')
+
+
+def main(args: list[str] | None = None) -> None:
+    rclpy.init(args=args)
+    node = SelectorNode()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

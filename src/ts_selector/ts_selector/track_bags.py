@@ -1,0 +1,58 @@
+"""Writing bags of object tracks (``/tracker/objects``, ``/attention/salient_object``,
+``/demonstration/index``) from demonstrations, for tests and benchmarks of the pool and selector.
+
+Per demonstration: the salient object is announced, ``/demonstration/index`` = j, then one
+``MarkerArray`` per sample (stamped with its time), then index -1 and a pause. Messages are
+logged at their stamp; the index changes lie half a sample away from the nearest frame.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from std_msgs.msg import Int32, String
+
+from ts_rosbag import BagWriter
+from ts_tracker.conversions import observations_to_markers
+
+OBJECTS = '/tracker/objects'
+SALIENT = '/attention/salient_object'
+INDEX = '/demonstration/index'
+
+
+def write_track_bag(path: str | Path, demonstrations: Sequence[Any], pause_s: float = 0.6,
+                    extra: Mapping[str, str] | None = None) -> Path:
+    """Write ``demonstrations`` (objects with ``index``, ``times``, ``positions``,
+    ``orientations``, ``salient``, like ts_sim's SimDemonstration or a RawDemonstration) into a
+    rosbag2 folder at ``path``; NaN samples of an object are left out of that frame."""
+    out = Path(path)
+    t0 = 1.0
+    with BagWriter(out) as w:
+        w.add_topic(OBJECTS, 'visualization_msgs/msg/MarkerArray', 'reliable')
+        w.add_topic(SALIENT, 'std_msgs/msg/String', 'latched')
+        w.add_topic(INDEX, 'std_msgs/msg/Int32', 'latched')
+        w.write(INDEX, int(t0 * 1e9), Int32(data=-1))
+        t = t0 + 0.1
+        for demo in demonstrations:
+            times = np.asarray(demo.times, dtype=float) - float(demo.times[0])
+            dt = float(np.median(np.diff(times))) if times.size > 1 else 0.05
+            if demo.salient:
+                w.write(SALIENT, int(t * 1e9), String(data=str(demo.salient)))
+            t += 0.1
+            w.write(INDEX, int(t * 1e9), Int32(data=int(demo.index)))
+            start = t + dt / 2
+            for k, tk in enumerate(times):
+                obs = {}
+                for name, p in demo.positions.items():
+                    q = demo.orientations[name][k]
+                    if np.all(np.isfinite(p[k])) and np.all(np.isfinite(q)):
+                        obs[name] = (p[k], q)
+                stamp = start + float(tk)
+                w.write(OBJECTS, int(stamp * 1e9), observations_to_markers(stamp, obs))
+            t = start + float(times[-1]) + dt / 2
+            w.write(INDEX, int(t * 1e9), Int32(data=-1))
+            t += pause_s
+    return out
