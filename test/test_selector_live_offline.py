@@ -1,0 +1,82 @@
+"""Live equals offline: bag_play -> pool -> selector gives the selection and the scores of
+ts_select on the same bag (relative difference <= 1e-6)."""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+
+from ts_bringup.node_harness import in_process_ros
+from ts_selector.conversions import scores_from_message, selection_from_message
+from ts_selector.track_bags import write_track_bag
+from ts_sim.scenario import load_scenario
+from ts_sim.teacher import generate_demonstrations
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def _latest(env: dict[str, str], timeout: float = 20.0) -> tuple[DiagnosticArray, String]:
+    in_process_ros(env)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node('selector_probe', context=ctx)
+    got: dict[str, object] = {}
+    node.create_subscription(DiagnosticArray, '/task_space_selector/scores',
+                             lambda m: got.__setitem__('scores', m), LATCHED)
+    node.create_subscription(String, '/task_space_selector/selection',
+                             lambda m: got.__setitem__('selection', m), LATCHED)
+    executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    executor.add_node(node)
+    deadline = time.monotonic() + timeout
+    try:
+        while time.monotonic() < deadline and len(got) < 2:
+            executor.spin_once(timeout_sec=0.1)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    assert len(got) == 2, f'received only {sorted(got)}'
+    return got['scores'], got['selection']  # type: ignore[return-value]
+
+
+def test_live_equals_offline(ros_graph, tmp_path: Path) -> None:
+    scenario = load_scenario('leapfrog')
+    demos = generate_demonstrations(scenario, np.random.default_rng(21), noise_m=0.002)
+    bag = write_track_bag(tmp_path / 'leapfrog_tracks', demos)
+    offline = ros_graph.run('ts_select', str(bag), '--json', check=True)
+    result = json.loads(offline.stdout)
+
+    ros_graph.start('pool', 'pool')
+    ros_graph.start('selector', 'selector')
+    ros_graph.wait_log('pool', 'pool ready')
+    ros_graph.wait_log('selector', 'selector ready')
+    play = ros_graph.run('bag_play', str(bag), '--rate', '3',
+                         '--wait-for-subscribers', '/tracker/objects', '/demonstration/index',
+                         timeout=90.0)
+    assert play.returncode == 0, play.stderr
+    ros_graph.wait_log('selector', f'from {len(demos)} demonstrations', timeout=30.0)
+    scores_msg, selection_msg = _latest(ros_graph.env)
+
+    assert selection_from_message(selection_msg) == result['selected']
+    live = scores_from_message(scores_msg)
+    assert [s.name for s in scores_msg.status] == [e['name'] for e in result['task_spaces']]
+    worst = 0.0
+    for entry in result['task_spaces']:
+        got = live[entry['name']]
+        assert got['selected'] == entry['selected']
+        for key, value in [*entry['scores'].items(), ('score', entry['score'])]:
+            if value is None:
+                assert math.isnan(got[key])
+                continue
+            rel = abs(got[key] - value) / max(abs(value), 1e-12)
+            worst = max(worst, rel)
+    print(f"live vs offline: worst relative score difference {worst:.3g}")
+    assert worst <= 1e-6, worst
