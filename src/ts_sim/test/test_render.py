@@ -1,0 +1,103 @@
+"""Renderer: colours, occlusion by depth order, the basket, noise and determinism (no ROS)."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import pytest
+
+from ts_sim.render import COLOURS_BGR, Renderer, SceneObject, default_room, object_faces
+from ts_tracker.camera_model import StereoRig, invert_transform, transform_points
+from ts_tracker.head_kinematics import camera_poses, look_at
+
+RIG = StereoRig.default()
+ROOM = default_room(np.random.default_rng(0))
+HUES = {'red': 0, 'green': 60, 'blue': 120, 'yellow': 30}  # OpenCV hue (0..180) of each colour
+
+
+def _object(name: str, shape: str, size, position) -> SceneObject:
+    return SceneObject(name, tuple(object_faces(shape, tuple(size))), COLOURS_BGR[name],
+                       np.eye(3), np.asarray(position, dtype=float))
+
+
+def _hue_distance(h: np.ndarray, target: int) -> np.ndarray:
+    d = np.abs(h.astype(int) - target)
+    return np.minimum(d, 180 - d)
+
+
+@pytest.fixture(scope='module')
+def renderer() -> Renderer:
+    return Renderer(RIG.left, ROOM, noise_sigma=0.0)
+
+
+def test_objects_visible_with_their_colours(renderer: Renderer) -> None:
+    objects = [
+        _object('red', 'box', (0.06, 0.06, 0.07), (0.0, 0.2, 0.785)),
+        _object('green', 'cylinder', (0.065, 0.065, 0.07), (0.0, 0.05, 0.785)),
+        _object('blue', 'basket', (0.16, 0.16, 0.09), (0.1, -0.12, 0.795)),
+        _object('yellow', 'bottle', (0.065, 0.065, 0.2), (-0.1, -0.3, 0.85)),
+    ]
+    pan, tilt = look_at((0.0, -0.05, 0.8))
+    pose = camera_poses(pan, tilt)['camera_left']
+    result = renderer.render(objects, pose)
+    hsv = cv2.cvtColor(result.image, cv2.COLOR_BGR2HSV)
+    for obj in objects:
+        assert result.visible_pixels[obj.name] > 300, obj.name
+        assert result.visible_fraction(obj.name) > 0.95
+        uv = RIG.left.project_raw(transform_points(invert_transform(pose), obj.position[None]))
+        u, v = np.round(uv[0]).astype(int)
+        patch = hsv[v - 2 : v + 3, u - 2 : u + 3].reshape(-1, 3)
+        assert np.all(_hue_distance(patch[:, 0], HUES[obj.name]) < 12), obj.name
+        assert patch[:, 1].min() > 120  # saturated toy colour
+    # The background is not saturated anywhere.
+    owner_free = np.ones(hsv.shape[:2], bool)
+    for obj in objects:
+        uv = RIG.left.project_raw(transform_points(invert_transform(pose), obj.position[None]))
+        u, v = np.round(uv[0]).astype(int)
+        owner_free[max(v - 70, 0) : v + 70, max(u - 70, 0) : u + 70] = False
+    assert np.percentile(hsv[..., 1][owner_free], 99.5) < 100
+
+
+def test_nearer_object_occludes_farther_one(renderer: Renderer) -> None:
+    pose = camera_poses(0.0, 0.45)['camera_left']
+    eye = pose[:3, 3]
+    far = np.array([0.3, 0.05, 0.8])
+    near = eye + 0.6 * (far - eye)  # on the same line of sight, nearer
+    green = _object('green', 'box', (0.08, 0.08, 0.08), far)
+    red = _object('red', 'box', (0.05, 0.05, 0.05), near)
+    alone = renderer.render([green], pose)
+    for order in ([green, red], [red, green]):  # the drawing order does not matter
+        both = renderer.render(order, pose)
+        assert both.visible_pixels['green'] < 0.6 * alone.visible_pixels['green']
+        assert both.silhouette_pixels['green'] == alone.silhouette_pixels['green']
+        assert both.visible_fraction('red') == 1.0
+        uv = RIG.left.project_raw(transform_points(invert_transform(pose), far[None]))
+        u, v = np.round(uv[0]).astype(int)
+        hue = cv2.cvtColor(both.image, cv2.COLOR_BGR2HSV)[v, u, 0]
+        assert _hue_distance(np.array([hue]), HUES['red'])[0] < 12
+
+
+def test_basket_walls_hide_part_of_an_object_inside(renderer: Renderer) -> None:
+    pose = camera_poses(0.0, 0.45)['camera_left']
+    basket = _object('blue', 'basket', (0.16, 0.16, 0.09), (0.1, 0.0, 0.795))
+    inside = _object('red', 'box', (0.05, 0.05, 0.05), (0.1, 0.0, 0.79))
+    result = renderer.render([basket, inside], pose)
+    assert 0.0 < result.visible_fraction('red') < 0.8
+
+
+def test_noise_is_seeded_and_blur_keeps_mean(renderer: Renderer) -> None:
+    noisy = Renderer(RIG.left, ROOM, noise_sigma=2.0)
+    pose = camera_poses(0.0, 0.45)['camera_left']
+    a = noisy.render([], pose, np.random.default_rng(1)).image
+    b = noisy.render([], pose, np.random.default_rng(1)).image
+    c = renderer.render([], pose).image
+    np.testing.assert_array_equal(a, b)
+    diff = a.astype(float) - c.astype(float)
+    assert 1.5 < diff.std() < 2.5
+    assert abs(diff.mean()) < 0.2
+
+
+def test_head_turn_moves_the_background(renderer: Renderer) -> None:
+    a = renderer.render([], camera_poses(0.0, 0.45)['camera_left']).image
+    b = renderer.render([], camera_poses(0.1, 0.45)['camera_left']).image
+    assert np.abs(a.astype(int) - b.astype(int)).mean() > 5.0
