@@ -166,3 +166,22 @@ def test_description_round_trip() -> None:
     assert spaces == pool.task_spaces
     assert desc['salient_objects'] == {0: 'red', 1: 'green'}
     assert 'position:red' in desc['conflict_groups']
+
+
+def test_messages_round_trip_exactly_and_reject_nan() -> None:
+    from ts_pool.conversions import messages_to_pool, pool_to_messages
+    from ts_pool.errors import PoolMessageError
+
+    pool = build_pool([_demo(0), _demo(1, salient='green', shift=0.2), _demo(2)])
+    trajectories, description = pool_to_messages(pool)
+    back = messages_to_pool(trajectories, description)
+    assert back.task_spaces == pool.task_spaces
+    assert back.dimension_names == pool.dimension_names
+    for a, b in zip(pool.demonstrations, back.demonstrations, strict=True):
+        assert a.index == b.index and a.salient == b.salient
+        assert np.array_equal(a.values, b.values) and np.array_equal(a.times, b.times)
+    trajectories[1].points[4].positions[2] = float('nan')
+    with pytest.raises(PoolMessageError, match='demonstration 1 holds NaN or inf'):
+        messages_to_pool(trajectories, description)
+    with pytest.raises(PoolMessageError, match='demonstration 1 is missing'):
+        messages_to_pool(trajectories[:1], description)
