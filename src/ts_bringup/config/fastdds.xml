@@ -31,4 +31,22 @@
       <useBuiltinTransports>false</useBuiltinTransports>
     </rtps>
   </participant>
+  <!--
+    Writers announce their state (heartbeat) every 5 ms instead of Fast DDS's default 3 s, so a
+    reliable publisher that waits for acknowledgements (bag_play max-speed flow control,
+    wait_for_all_acked) learns within milliseconds that its readers have everything.
+  -->
+  <data_writer profile_name="ts_writer" is_default_profile="true">
+    <qos>
+      <publishMode>
+        <kind>SYNCHRONOUS</kind>
+      </publishMode>
+    </qos>
+    <times>
+      <heartbeatPeriod>
+        <sec>0</sec>
+        <nanosec>5000000</nanosec>
+      </heartbeatPeriod>
+    </times>
+  </data_writer>
 </profiles>

@@ -119,6 +119,7 @@ def record(options: RecordOptions, ros_args: list[str]) -> int:
                 s.durability == 'transient_local' for s in specs) else 'volatile',
             depth=max([100, *(s.depth for s in specs)]),
         )
+
         try:
             cls = message_class(msgtype)
             # The bag stores what the publishers offered, so a replay offers the same.

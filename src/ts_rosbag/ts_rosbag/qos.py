@@ -16,7 +16,7 @@ class QosSpec:
 
     reliability: str = 'reliable'  # 'reliable' | 'best_effort'
     durability: str = 'volatile'  # 'volatile' | 'transient_local'
-    history: str = 'keep_last'
+    history: str = 'keep_last'  # 'keep_last' | 'keep_all'
     depth: int = 10
 
     def to_metadata(self) -> dict[str, Any]:
@@ -39,7 +39,8 @@ class QosSpec:
 
         return QoSProfile(
             depth=max(1, self.depth),
-            history=HistoryPolicy.KEEP_LAST,
+            history=(HistoryPolicy.KEEP_ALL if self.history == 'keep_all'
+                     else HistoryPolicy.KEEP_LAST),
             reliability=(ReliabilityPolicy.BEST_EFFORT if self.reliability == 'best_effort'
                          else ReliabilityPolicy.RELIABLE),
             durability=(DurabilityPolicy.TRANSIENT_LOCAL if self.durability == 'transient_local'

@@ -181,9 +181,10 @@ class BagWriter:
 
     def flush(self) -> None:
         """Put everything written so far on disk, and the metadata with it."""
+        # Into the OS page cache, not fsync: a killed process loses nothing that reached the
+        # kernel, and fsync of a busy image stream would stall the recorder for seconds.
         self._mcap.flush()
         self._file.flush()
-        os.fsync(self._file.fileno())
         _write_metadata(self.path, _metadata(self.file_name, self._stats, 'recording'))
         self._last_flush = time.monotonic()
 
