@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_env import ros_bench_env  # noqa: E402
+from bench_env import ros_bench_env
 
 # Runs the tool, forwards SIGTERM to it as SIGINT, prints the tool's peak RSS in KiB.
 MAXRSS = ('import resource, signal, subprocess, sys; p = subprocess.Popen(sys.argv[1:]); '

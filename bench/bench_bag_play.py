@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_env import ros_bench_env  # noqa: E402
+from bench_env import ros_bench_env
 
 SUBSCRIBER = r'''
 import json, sys, time
@@ -36,7 +36,8 @@ node = rclpy.create_node('bench_subscriber')
 stamps = []
 def on_msg(data):
     stamps.append(time.monotonic())
-qos = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE)
+qos = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST,
+                 reliability=ReliabilityPolicy.RELIABLE)
 node.create_subscription(message_class(msgtype), topic, on_msg, qos, raw=True)
 from rclpy.executors import SingleThreadedExecutor
 executor = SingleThreadedExecutor()

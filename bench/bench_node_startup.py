@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_env import ros_bench_env  # noqa: E402
+from bench_env import ros_bench_env
 
 CHILD = r'''
 import json, sys, time
