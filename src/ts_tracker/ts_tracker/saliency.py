@@ -16,7 +16,8 @@ Hysteresis: the current salient object keeps a *held* saliency that follows its 
 once and decays with ``hold_time_constant_s``; another object takes over only when its saliency
 exceeds ``(1 + hysteresis_margin)`` times that held value (and ``min_saliency``). So two objects
 shaken alternately with similar strength do not make the gaze jump, while a clearly stronger
-shake wins at once. An object unseen for ``lost_timeout_s`` loses its salience.
+shake wins at once. An object unseen for ``lost_timeout_s`` loses its salience. A position jump
+faster than ``max_speed_mps`` (an object re-placed, or a tracking switch) restarts its window.
 """
 
 from __future__ import annotations
@@ -46,6 +47,7 @@ class SaliencyConfig:
     hold_time_constant_s: float = 3.0
     lost_timeout_s: float = 2.0
     min_samples: int = 4
+    max_speed_mps: float = 3.0
 
     def __post_init__(self) -> None:
         if self.window_s <= 0.0 or self.time_constant_s <= 0.0 or self.hold_time_constant_s <= 0:
@@ -120,6 +122,11 @@ class SaliencyEstimator:
             self.reset()  # time went backwards (bag restarted): start over
         for name, (position, axis) in observations.items():
             history = self._history.setdefault(name, deque())
+            if history:
+                t_last, p_last, _ = history[-1]
+                jump = float(np.linalg.norm(np.asarray(position, float) - p_last))
+                if jump > c.max_speed_mps * max(stamp - t_last, 1e-3):
+                    history.clear()  # re-placed or re-identified: not a movement
             history.append((float(stamp), np.asarray(position, float), np.asarray(axis, float)))
             self._last_seen[name] = float(stamp)
         saliency: dict[str, float] = {}

@@ -1,0 +1,227 @@
+"""Tracker, saliency and gaze parameters: one flat ``name -> value`` table used by the nodes (as
+ROS parameters) and by the offline tools (read from the same ``config/*.yaml`` files). No ROS.
+
+Parameter names are dotted (``saliency.window_s``, ``red.hsv_ranges``); in the YAML files they
+are nested under ``<node>: ros__parameters:`` as ROS expects.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import fields
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from ts_tracker.errors import ConfigError
+from ts_tracker.gaze import GazeConfig
+from ts_tracker.head_kinematics import HeadGeometry, HeadLimits
+from ts_tracker.pipeline import PipelineConfig
+from ts_tracker.saliency import SaliencyConfig
+from ts_tracker.segmentation import ObjectColour, SegmentationConfig
+from ts_tracker.stereo import StereoConfig
+from ts_tracker.tracker import DEFAULT_OBJECTS, TrackerConfig
+
+CONFIG_DIR = Path(__file__).resolve().parents[1] / 'config'
+
+_DESCRIPTIONS = {
+    'segmentation.downscale': 'factor of the coarse segmentation (1, 2 or 4)',
+    'segmentation.morphology_kernel': 'opening/closing kernel of the coarse mask (pixels)',
+    'segmentation.roi_margin_px': 'margin around a coarse blob for the fine mask (pixels)',
+    'segmentation.max_candidates': 'blobs kept per object and view',
+    'segmentation.edge_ramp': 'half width of the soft S/V edge ramp (0 = binary mask)',
+    'stereo.epipolar_tolerance_px': 'largest row difference of matched rectified centroids (px)',
+    'stereo.epipolar_fraction': 'extra row tolerance as a fraction of the blob minor extent',
+    'stereo.min_depth_m': 'nearest accepted depth (m)',
+    'stereo.max_depth_m': 'farthest accepted depth (m)',
+    'stereo.max_area_ratio': 'largest left/right blob area ratio',
+    'stereo.plane_sigma': 'assumed error of the back-projected axis planes (rad)',
+    'stereo.ends_sigma': 'assumed error of the blob-ends axis direction (rad)',
+    'saliency.window_s': 'sliding window of the saliency variances (s)',
+    'saliency.time_constant_s': 'recency weighting time constant inside the window (s)',
+    'saliency.detrend': 'variances about the straight-line fit (shaking counts, transport less)',
+    'saliency.position_weight': 'weight of the position variance (1/m^2)',
+    'saliency.orientation_weight': 'weight of the axis variance',
+    'saliency.min_saliency': 'saliency an object needs to become salient',
+    'saliency.hysteresis_margin': 'a challenger needs (1 + margin) x the held saliency',
+    'saliency.hold_time_constant_s': 'decay of the held saliency of the salient object (s)',
+    'saliency.lost_timeout_s': 'unseen this long, the salient object is released (s)',
+    'saliency.min_samples': 'samples in the window before an object has a saliency',
+    'saliency.max_speed_mps': 'a faster position jump restarts the window (re-placed object)',
+    'head.base_position': 'head_base origin in world [x, y, z] (m)',
+    'head.base_yaw': 'head_base yaw in world (rad)',
+    'head.neck_height': 'tilt axis above the pan joint (m)',
+    'head.camera_forward': 'cameras in front of the tilt axis (m)',
+    'head.camera_up': 'cameras above the tilt axis (m)',
+    'head.baseline': 'distance between the optical centres (m)',
+    'head.pan_min': 'pan lower limit (rad)',
+    'head.pan_max': 'pan upper limit (rad)',
+    'head.tilt_min': 'tilt lower limit (rad)',
+    'head.tilt_max': 'tilt upper limit (rad)',
+    'head.pan_velocity': 'pan velocity limit of the neck (rad/s)',
+    'head.tilt_velocity': 'tilt velocity limit of the neck (rad/s)',
+    'pipeline.max_head_extrapolation_s': 'use the nearest head state at most this far away (s)',
+    'pipeline.max_pending_pairs': 'stereo pairs waiting for a newer head state',
+    'gaze.max_pan_velocity': 'commanded pan velocity bound (rad/s)',
+    'gaze.max_tilt_velocity': 'commanded tilt velocity bound (rad/s)',
+    'gaze.gain': 'proportional gain towards the target pan/tilt (1/s)',
+    'gaze.deadband_rad': 'no motion for errors below this (rad)',
+    'gaze.target_timeout_s': 'hold the head when the target was not seen this long (s)',
+    'gaze.resync_rad': 're-start from the measured head when it is this far off (rad)',
+}
+
+_OBJECT_DESCRIPTIONS = {
+    'hsv_ranges': 'HSV ranges, 6 integers each: h_lo, s_lo, v_lo, h_hi, s_hi, v_hi (H 0..179)',
+    'min_area_px': 'smallest blob area (full-resolution pixels)',
+    'max_area_px': 'largest blob area (full-resolution pixels)',
+    'min_elongation': 'ratio of principal standard deviations above which the axis is measured',
+    'rgba': 'marker colour [r, g, b, a] in 0..1',
+}
+
+
+def _dataclass_defaults(prefix: str, instance: Any, skip: tuple[str, ...] = ()) -> dict[str, Any]:
+    out = {}
+    for f in fields(instance):
+        if f.name in skip:
+            continue
+        value = getattr(instance, f.name)
+        out[f'{prefix}.{f.name}'] = list(value) if isinstance(value, tuple) else value
+    return out
+
+
+def default_parameters() -> dict[str, Any]:
+    """Every non-object parameter with its default value."""
+    geometry = HeadGeometry()
+    params: dict[str, Any] = {}
+    params.update(_dataclass_defaults('segmentation', SegmentationConfig()))
+    params.update(_dataclass_defaults('stereo', StereoConfig()))
+    params.update(_dataclass_defaults('saliency', SaliencyConfig()))
+    params.update(_dataclass_defaults('head', geometry, skip=('limits',)))
+    params.update(_dataclass_defaults('head', geometry.limits))
+    params['pipeline.max_head_extrapolation_s'] = PipelineConfig().max_head_extrapolation_s
+    params['pipeline.max_pending_pairs'] = PipelineConfig().max_pending_pairs
+    params.update(_dataclass_defaults('gaze', GazeConfig()))
+    return params
+
+
+def describe(name: str) -> str:
+    """Human description of a parameter (for ParameterDescriptor)."""
+    if name in _DESCRIPTIONS:
+        return _DESCRIPTIONS[name]
+    key = name.rsplit('.', 1)[-1]
+    return f'object {name.split(".")[0]}: {_OBJECT_DESCRIPTIONS.get(key, key)}'
+
+
+def object_parameters(objects: tuple[ObjectColour, ...] = DEFAULT_OBJECTS) -> dict[str, Any]:
+    """``objects`` list and ``<name>.<field>`` entries of object colours."""
+    params: dict[str, Any] = {'objects': [o.name for o in objects]}
+    for o in objects:
+        params[f'{o.name}.hsv_ranges'] = [int(v) for lo, hi in o.hsv_ranges for v in (*lo, *hi)]
+        params[f'{o.name}.min_area_px'] = float(o.min_area_px)
+        params[f'{o.name}.max_area_px'] = float(o.max_area_px)
+        params[f'{o.name}.min_elongation'] = float(o.min_elongation)
+        params[f'{o.name}.rgba'] = [float(v) for v in o.rgba]
+    return params
+
+
+def _section(flat: Mapping[str, Any], prefix: str, cls: type, **extra: Any) -> Any:
+    names = {f.name for f in fields(cls)}
+    kwargs = {}
+    for key, value in flat.items():
+        head, _, name = key.partition('.')
+        if head == prefix and name in names:
+            kwargs[name] = tuple(value) if isinstance(value, list) else value
+    kwargs.update(extra)
+    try:
+        return cls(**kwargs)
+    except (TypeError, ValueError) as err:
+        raise ConfigError(f'bad {prefix} parameters: {err}') from err
+
+
+def objects_from_parameters(flat: Mapping[str, Any]) -> tuple[ObjectColour, ...]:
+    """Object colours from ``objects`` and ``<name>.*`` parameters (defaults for known names)."""
+    names = list(flat.get('objects', [o.name for o in DEFAULT_OBJECTS]))
+    defaults = object_parameters()
+    objects = []
+    for name in names:
+        def get(key: str, name: str = name) -> Any:
+            full = f'{name}.{key}'
+            if full in flat:
+                return flat[full]
+            if full in defaults:
+                return defaults[full]
+            raise ConfigError(f'object {name!r} has no {full} parameter')
+
+        values = [int(v) for v in get('hsv_ranges')]
+        if not values or len(values) % 6:
+            raise ConfigError(f'{name}.hsv_ranges must hold 6 integers per range, got {values}')
+        ranges = tuple((tuple(values[i:i + 3]), tuple(values[i + 3:i + 6]))
+                       for i in range(0, len(values), 6))
+        objects.append(ObjectColour(
+            name, ranges, float(get('min_area_px')), float(get('max_area_px')),
+            float(get('min_elongation')),
+            tuple(float(v) for v in (flat.get(f'{name}.rgba') or defaults.get(
+                f'{name}.rgba', [0.5, 0.5, 0.5, 1.0]))),
+        ))
+    if not objects:
+        raise ConfigError('the objects parameter lists no object')
+    return tuple(objects)
+
+
+def geometry_from_parameters(flat: Mapping[str, Any]) -> HeadGeometry:
+    limits = _section(flat, 'head', HeadLimits)
+    geometry = _section(flat, 'head', HeadGeometry, limits=limits)
+    if len(geometry.base_position) != 3:
+        raise ConfigError(f'head.base_position needs 3 numbers, got {geometry.base_position}')
+    return geometry
+
+
+def pipeline_config_from_parameters(flat: Mapping[str, Any]) -> PipelineConfig:
+    """The tracker pipeline configuration from a flat parameter table (missing = default)."""
+    merged = {**default_parameters(), **flat}
+    tracker = TrackerConfig(
+        objects=objects_from_parameters(merged),
+        segmentation=_section(merged, 'segmentation', SegmentationConfig),
+        stereo=_section(merged, 'stereo', StereoConfig),
+        geometry=geometry_from_parameters(merged),
+    )
+    return PipelineConfig(
+        tracker=tracker,
+        saliency=_section(merged, 'saliency', SaliencyConfig),
+        max_head_extrapolation_s=float(merged['pipeline.max_head_extrapolation_s']),
+        max_pending_pairs=int(merged['pipeline.max_pending_pairs']),
+    )
+
+
+def gaze_config_from_parameters(flat: Mapping[str, Any]) -> tuple[GazeConfig, HeadGeometry]:
+    merged = {**default_parameters(), **flat}
+    return _section(merged, 'gaze', GazeConfig), geometry_from_parameters(merged)
+
+
+def flatten(tree: Mapping[str, Any], prefix: str = '') -> dict[str, Any]:
+    """Nested YAML mapping -> dotted names."""
+    out: dict[str, Any] = {}
+    for key, value in tree.items():
+        name = f'{prefix}{key}'
+        if isinstance(value, Mapping):
+            out.update(flatten(value, f'{name}.'))
+        else:
+            out[name] = value
+    return out
+
+
+def load_parameters(path: Path | str, node: str = 'tracker') -> dict[str, Any]:
+    """The flat parameters of ``node`` in a ROS parameter YAML file."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as err:
+        raise ConfigError(f'cannot read parameter file {path}: {err}') from err
+    if not isinstance(data, Mapping):
+        raise ConfigError(f'{path} is not a YAML mapping')
+    for key in (node, f'/{node}', '/**'):
+        section = data.get(key)
+        if isinstance(section, Mapping) and isinstance(section.get('ros__parameters'), Mapping):
+            return flatten(section['ros__parameters'])
+    raise ConfigError(f'{path} has no {node}: ros__parameters: section')

@@ -1,0 +1,130 @@
+"""``gaze_controller`` node: turn the head towards the salient object with bounded velocity.
+
+Subscribes ``/attention/salient_object``, ``/tracker/objects`` (position of that object) and
+``/head/joint_states``; publishes ``/head_controller/commands`` ([pan, tilt], ros2_control
+forward command convention) at ``rate_hz``. The control law is :class:`GazeController`.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, String
+from visualization_msgs.msg import MarkerArray
+
+from ts_tracker import conversions as conv
+from ts_tracker.config import default_parameters, describe, gaze_config_from_parameters
+from ts_tracker.errors import TrackerError
+from ts_tracker.gaze import GazeController
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL, history=HistoryPolicy.KEEP_LAST)
+RELIABLE_10 = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                         history=HistoryPolicy.KEEP_LAST)
+RELIABLE_50 = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE,
+                         history=HistoryPolicy.KEEP_LAST)
+SENSOR = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT,
+                    durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
+
+NODE_PARAMETERS = {
+    'rate_hz': (30.0, 'command rate (Hz)'),
+    'pan_joint': ('head_pan', 'name of the pan joint in /head/joint_states'),
+    'tilt_joint': ('head_tilt', 'name of the tilt joint in /head/joint_states'),
+    'warn_throttle_s': (2.0, 'at most one warning per problem in this many seconds'),
+}
+
+
+class GazeControllerNode(Node):
+    def __init__(self) -> None:
+        super().__init__('gaze_controller')
+        for name, (value, text) in NODE_PARAMETERS.items():
+            self.declare_parameter(name, value, ParameterDescriptor(description=text))
+        flat = {}
+        for name, value in default_parameters().items():
+            if name.startswith(('gaze.', 'head.')):
+                flat[name] = self.declare_parameter(
+                    name, value, ParameterDescriptor(description=describe(name))).value
+        config, geometry = gaze_config_from_parameters(flat)
+        self.controller = GazeController(config, geometry)
+        rate = float(self.get_parameter('rate_hz').value)
+        if not rate > 0.0:
+            raise TrackerError(f'rate_hz must be > 0, got {rate}')
+        self.dt = 1.0 / rate
+        self.pan_joint = str(self.get_parameter('pan_joint').value)
+        self.tilt_joint = str(self.get_parameter('tilt_joint').value)
+        self.throttle = float(self.get_parameter('warn_throttle_s').value)
+        self._last_warn: dict[str, float] = {}
+        self.salient: str | None = None
+        self.pub = self.create_publisher(Float64MultiArray, '/head_controller/commands',
+                                         RELIABLE_10)
+        self.create_subscription(String, '/attention/salient_object', self.on_salient, LATCHED)
+        self.create_subscription(MarkerArray, '/tracker/objects', self.on_objects, RELIABLE_50)
+        self.create_subscription(JointState, '/head/joint_states', self.on_joint_state, SENSOR)
+        self.create_timer(self.dt, self.on_timer)
+        self.get_logger().info(f'gaze_controller ready at {rate:g} Hz')
+
+    def warn(self, key: str, text: str) -> None:
+        now = time.monotonic()
+        if now - self._last_warn.get(key, -1e9) >= self.throttle:
+            self._last_warn[key] = now
+            self.get_logger().warning(text)
+
+    def on_salient(self, msg: String) -> None:
+        name = msg.data.strip() or None
+        if name != self.salient:
+            self.salient = name
+            self.controller.clear_target()
+            self.get_logger().info(f'looking at: {name or "nothing"}')
+
+    def on_objects(self, msg: MarkerArray) -> None:
+        if self.salient is None:
+            return
+        _, observations = conv.markers_to_observations(msg)
+        if self.salient in observations:
+            try:
+                self.controller.set_target(time.monotonic(), observations[self.salient][0])
+            except ValueError as err:
+                self.warn('target', f'target dropped: {err}')
+
+    def on_joint_state(self, msg: JointState) -> None:
+        try:
+            _, pan, tilt = conv.joint_state_to_head(msg, self.pan_joint, self.tilt_joint)
+            self.controller.set_head_state(pan, tilt)
+        except TrackerError as err:
+            self.warn('head', f'head joint state dropped: {err}')
+
+    def on_timer(self) -> None:
+        command = self.controller.step(time.monotonic(), self.dt)
+        if command is not None and self.controller.target is not None:
+            self.pub.publish(conv.head_command_to_msg(*command))
+
+
+def main(args: list[str] | None = None) -> None:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = GazeControllerNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except TrackerError as err:
+        sys.stderr.write(f'gaze_controller: {err}\n')
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+        raise SystemExit(2) from None
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,193 @@
+"""``tracker`` node: stereo images + camera info + head joint states -> object tracks, saliency.
+
+Subscribes ``/stereo/{left,right}/image_raw`` (and/or ``.../compressed``, parameter
+``image_transport``: auto, raw or compressed), ``/stereo/{left,right}/camera_info`` and
+``/head/joint_states``; publishes ``/tracker/objects``, ``/attention/salient_object`` and
+``/attention/saliency`` (docs/topics.md). All tracking is :class:`TrackingPipeline`, the same
+code as the offline ``track_bag``. Bad input gives a throttled warning and is dropped.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from typing import Any
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image, JointState
+from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
+
+from ts_tracker import conversions as conv
+from ts_tracker.config import (
+    default_parameters,
+    describe,
+    object_parameters,
+    pipeline_config_from_parameters,
+)
+from ts_tracker.errors import TrackerError
+from ts_tracker.pipeline import PipelineOutput, TrackingPipeline
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL, history=HistoryPolicy.KEEP_LAST)
+RELIABLE_50 = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE,
+                         history=HistoryPolicy.KEEP_LAST)
+RELIABLE_10 = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                         history=HistoryPolicy.KEEP_LAST)
+SENSOR = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT,
+                    durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
+
+NODE_PARAMETERS = {
+    'image_transport': ('auto', 'images to use: auto (raw if it arrives, else compressed), raw, '
+                                'compressed'),
+    'pan_joint': ('head_pan', 'name of the pan joint in /head/joint_states'),
+    'tilt_joint': ('head_tilt', 'name of the tilt joint in /head/joint_states'),
+    'warn_throttle_s': (2.0, 'at most one warning per problem in this many seconds'),
+}
+
+
+class TrackerNode(Node):
+    def __init__(self) -> None:
+        super().__init__('tracker')
+        for name, (value, text) in NODE_PARAMETERS.items():
+            self.declare_parameter(name, value, ParameterDescriptor(description=text))
+        flat: dict[str, Any] = {}
+        for name, value in default_parameters().items():
+            if name.startswith('gaze.'):
+                continue
+            flat[name] = self.declare_parameter(
+                name, value, ParameterDescriptor(description=describe(name))).value
+        names = self.declare_parameter(
+            'objects', object_parameters()['objects'],
+            ParameterDescriptor(description='names of the tracked objects (colour names)')).value
+        defaults = object_parameters()
+        flat['objects'] = list(names)
+        for obj in names:
+            for key in ('hsv_ranges', 'min_area_px', 'max_area_px', 'min_elongation', 'rgba'):
+                full = f'{obj}.{key}'
+                default = defaults.get(full)
+                descriptor = ParameterDescriptor(description=describe(full))
+                if default is None:
+                    default = {'hsv_ranges': [0, 0, 0, 0, 0, 0], 'min_area_px': 40.0,
+                               'max_area_px': 80000.0, 'min_elongation': 1.4,
+                               'rgba': [0.5, 0.5, 0.5, 1.0]}[key]
+                flat[full] = self.declare_parameter(full, default, descriptor).value
+        self.config = pipeline_config_from_parameters(flat)
+        self.pipeline = TrackingPipeline(self.config)
+        self.transport = str(self.get_parameter('image_transport').value)
+        if self.transport not in ('auto', 'raw', 'compressed'):
+            raise TrackerError(f'image_transport must be auto, raw or compressed, '
+                               f'got {self.transport!r}')
+        self.pan_joint = str(self.get_parameter('pan_joint').value)
+        self.tilt_joint = str(self.get_parameter('tilt_joint').value)
+        self.throttle = float(self.get_parameter('warn_throttle_s').value)
+        self._colours = {o.name: o.rgba for o in self.config.tracker.objects}
+        self._source: dict[str, str] = {}
+        self._last_warn: dict[str, float] = {}
+        self.frames = 0
+
+        self.pub_objects = self.create_publisher(MarkerArray, '/tracker/objects', RELIABLE_50)
+        self.pub_salient = self.create_publisher(String, '/attention/salient_object', LATCHED)
+        self.pub_saliency = self.create_publisher(DiagnosticArray, '/attention/saliency',
+                                                  RELIABLE_10)
+        self._salient: str | None = None
+        self.pub_salient.publish(conv.salient_to_msg(None))
+        for side in ('left', 'right'):
+            self.create_subscription(CameraInfo, f'/stereo/{side}/camera_info',
+                                     lambda m, s=side: self.on_camera_info(s, m), LATCHED)
+            if self.transport in ('auto', 'raw'):
+                self.create_subscription(Image, f'/stereo/{side}/image_raw',
+                                         lambda m, s=side: self.on_image(s, 'raw', m), SENSOR)
+            if self.transport in ('auto', 'compressed'):
+                self.create_subscription(
+                    CompressedImage, f'/stereo/{side}/image_raw/compressed',
+                    lambda m, s=side: self.on_image(s, 'compressed', m), SENSOR)
+        self.create_subscription(JointState, '/head/joint_states', self.on_joint_state, SENSOR)
+        self.get_logger().info(
+            f'tracker ready: objects {", ".join(self.config.tracker.names)}, '
+            f'images {self.transport}'
+        )
+
+    # ------------------------------------------------------------------ helpers
+    def warn(self, key: str, text: str) -> None:
+        """Throttled warning per problem kind (rclpy's throttle is per call site only)."""
+        now = time.monotonic()
+        if now - self._last_warn.get(key, -1e9) >= self.throttle:
+            self._last_warn[key] = now
+            self.get_logger().warning(text)
+
+    def on_camera_info(self, side: str, msg: CameraInfo) -> None:
+        try:
+            self.pipeline.set_camera(side, conv.camera_info_to_camera(msg))
+        except TrackerError as err:
+            self.warn(f'info-{side}', f'{side} camera info dropped: {err}')
+
+    def on_joint_state(self, msg: JointState) -> None:
+        try:
+            stamp, pan, tilt = conv.joint_state_to_head(msg, self.pan_joint, self.tilt_joint)
+            self.publish(self.pipeline.add_head_state(stamp, pan, tilt))
+        except TrackerError as err:
+            self.warn('head', f'head joint state dropped: {err}')
+
+    def on_image(self, side: str, transport: str, msg: Image | CompressedImage) -> None:
+        if self.transport == 'auto':
+            source = self._source.setdefault(side, transport)
+            if source != transport:
+                return
+        try:
+            image = conv.image_to_bgr(msg) if transport == 'raw' else conv.compressed_to_bgr(msg)
+            stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+            self.publish(self.pipeline.add_image(side, stamp_ns, image))
+        except TrackerError as err:
+            self.warn(f'image-{side}', f'{side} image dropped: {err}')
+
+    def publish(self, outputs: list[PipelineOutput]) -> None:
+        for err in self.pipeline.take_errors():
+            self.warn(type(err).__name__, str(err))
+        for out in outputs:
+            frame = out.frame
+            self.frames += 1
+            stamp = conv.seconds_to_stamp(frame.stamp)
+            self.pub_objects.publish(
+                conv.observations_to_markers(stamp, frame.observations(), 'world', self._colours)
+            )
+            s = out.saliency
+            self.pub_saliency.publish(conv.saliency_to_diagnostics(
+                stamp, s.saliency, s.position_variance, s.orientation_variance, s.salient))
+            if s.salient != self._salient:
+                self._salient = s.salient
+                self.pub_salient.publish(conv.salient_to_msg(s.salient))
+                self.get_logger().info(f'salient object: {s.salient or "none"}')
+            for name, reason in frame.missing.items():
+                if reason.startswith('colour matches nothing'):
+                    self.warn(f'colour-{name}', f'object {name!r}: {reason} (check its '
+                                                f'{name}.hsv_ranges)')
+
+
+def main(args: list[str] | None = None) -> None:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = TrackerNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except TrackerError as err:  # bad parameters: one line, exit code 2
+        sys.stderr.write(f'tracker: {err}\n')
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+        raise SystemExit(2) from None
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()
