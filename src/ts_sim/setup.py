@@ -26,6 +26,7 @@ setup(
         'console_scripts': [
             'scene_sim = ts_sim.scene_sim_node:main',
             'make_bags = ts_sim.make_bags:main',
+            'make_mocap_bag = ts_sim.mocap_teacher:main',
         ],
     },
 )

@@ -55,7 +55,7 @@ def markers_to_frame(msg: MarkerArray) -> tuple[float, list[str], NDArray[np.flo
     """(stamp in s, labels, (K, 3) positions) from a /mocap/markers message.
 
     Markers with action DELETE or non-finite positions are skipped; raises HumanModelError for a
-    message without any usable marker.
+    message without any usable marker. Works on rclpy messages and on rosbags' decoded ones.
     """
     labels, xyz, stamp = [], [], None
     for m in msg.markers:

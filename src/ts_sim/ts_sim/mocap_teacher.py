@@ -169,3 +169,62 @@ def held_arm_demonstrations(posture: str, n_demonstrations: int = 3,
                             yaw=float(np.pi + rng.uniform(-0.2, 0.2)))
         out.append(figure8_demonstration(cfg, rng, j, model))
     return out
+
+
+def write_figure8_bag(out: str, n_demonstrations: int = 2, seed: int = 5, noise_m: float = 0.002,
+                      rate_hz: float = 100.0, gap_s: float = 1.0) -> int:
+    """Write ``n_demonstrations`` Fig. 5 movements (placement and speed varied from the second
+    on) as ``/mocap/markers`` with ``/demonstration/index`` to a new bag; returns frame count."""
+    from ts_human_model.c3d_to_bag import write_recording_bag
+    from ts_human_model.mocap_io import MocapRecording
+
+    rng = np.random.default_rng(seed)
+    model = HumanModel()
+    chunks, spans, labels, start = [], [], None, 0
+    gap = round(gap_s * rate_hz)
+    for j in range(n_demonstrations):
+        if j == 0:
+            cfg = Figure8Config(noise_m=noise_m, rate_hz=rate_hz)
+        else:
+            cfg = Figure8Config(noise_m=noise_m, rate_hz=rate_hz,
+                                eight_period_s=2.0 * rng.uniform(0.85, 1.15),
+                                position=(1.0 + rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)),
+                                yaw=float(np.pi + rng.uniform(-0.2, 0.2)))
+        demo = figure8_demonstration(cfg, rng, j, model)
+        labels = demo.labels
+        chunks.append(demo.positions)
+        spans.append((j, start, start + len(demo.times)))
+        start += len(demo.times)
+        if j < n_demonstrations - 1:  # the teacher stands still between demonstrations
+            chunks.append(np.repeat(demo.positions[-1:], gap, axis=0))
+            start += gap
+    recording = MocapRecording(list(labels or []), rate_hz, np.concatenate(chunks), 'm',
+                               'ts_sim.mocap_teacher')
+    return write_recording_bag(recording, out, demonstration_spans=spans)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``make_mocap_bag OUT``: the bundled ``bags/figure8`` bag (deterministic for a seed)."""
+    import argparse
+    import sys
+
+    parser = argparse.ArgumentParser(prog='make_mocap_bag', description=main.__doc__)
+    parser.add_argument('out', help='bag folder to create (must not exist)')
+    parser.add_argument('--demonstrations', type=int, default=2)
+    parser.add_argument('--seed', type=int, default=5)
+    parser.add_argument('--noise', type=float, default=0.002, help='marker noise (m)')
+    parser.add_argument('--rate', type=float, default=100.0, help='frame rate (Hz)')
+    args = parser.parse_args(argv)
+    from ts_human_model.errors import HumanModelError
+    from ts_rosbag import BagError
+
+    if args.demonstrations < 1 or not args.rate > 0 or args.noise < 0:
+        sys.stderr.write('make_mocap_bag: need --demonstrations >= 1, --rate > 0, --noise >= 0\n')
+        return 2
+    try:
+        n = write_figure8_bag(args.out, args.demonstrations, args.seed, args.noise, args.rate)
+    except (HumanModelError, BagError) as err:
+        sys.stderr.write(f'make_mocap_bag: {err}\n')
+        return 2
+    print(f'make_mocap_bag: {n} frames, {args.demonstrations} demonstrations -> {args.out}')
+    return 0
