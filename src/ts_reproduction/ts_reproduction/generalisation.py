@@ -137,6 +137,7 @@ class SceneReproduction:
     grasp_residual_m: float
     joint_limit_violations: int
     q_start: NDArray[np.float64]
+    transfer_steps: int = 0
 
 
 def obstacles_of(scene: Scene, default_height: float = 0.08, default_radius: float = 0.04
@@ -160,8 +161,14 @@ def reproduce_in_scene(robot: RobotModel, movement: LearnedMovement, scene: Scen
                        moving: set[str] | None = None,
                        config: OptimisationConfig | None = None,
                        controller: ControllerConfig | None = None,
-                       reference: LearnedMovement | None = None) -> SceneReproduction:
+                       reference: LearnedMovement | None = None, transfer_min_s: float = 1.0,
+                       transfer_speed: float = 0.2, transfer_weight: float = 0.3,
+                       n_attractors_transfer: int = 3) -> SceneReproduction:
     """Targets in the new scene, grasp posture by IK, optimised reproduction, endpoint error.
+
+    The robot first grasps the held object where it stands in the new scene (IK), then moves it
+    to the start of the learned movement along a minimum-jerk transfer (at ``transfer_speed``
+    m/s, at least ``transfer_min_s``, weighted ``transfer_weight``), then reproduces.
 
     ``reference`` is the movement whose relation defines the correct endpoint (defaults to
     ``movement``); for the absolute-position baseline pass the selected model here.
@@ -176,9 +183,20 @@ def reproduce_in_scene(robot: RobotModel, movement: LearnedMovement, scene: Scen
     q_start, grasp_res = solve_ik(robot, robot.home_active(), grasp, hand_list, controller)
     T = movement.mean.shape[0]
     dt = float(np.median(np.diff(movement.times))) if T > 1 else 0.02
-    dyn = make_attractor_dynamics(T, dt, config.n_attractors)
-    tasks = [HandTask(hands[o], targets[o].target, targets[o].weight,
-                      frozenset(targets[o].involved)) for o in held]
+    # transfer phase: from the grasp to the start of the learned movement, minimum jerk
+    gap = max(float(np.linalg.norm(targets[o].target[0] - scene.position(o))) for o in held)
+    n_pre = int(np.ceil(max(transfer_min_s, gap / transfer_speed) / dt))
+    s = np.linspace(0.0, 1.0, n_pre + 1)[:-1, None]
+    blend = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
+    tasks = []
+    for o in held:
+        start = scene.position(o)
+        pre = start + blend * (targets[o].target[0] - start)
+        tasks.append(HandTask(hands[o], np.vstack([pre, targets[o].target]),
+                              np.vstack([np.full((n_pre, 3), transfer_weight),
+                                         targets[o].weight]),
+                              frozenset(targets[o].involved)))
+    dyn = make_attractor_dynamics(n_pre + T, dt, config.n_attractors + n_attractors_transfer)
     opt = TrajectoryOptimiser(robot, dyn, q_start, tasks, obstacles_of(scene), config, controller)
     res = opt.optimise()
     errors = []
@@ -188,7 +206,7 @@ def reproduce_in_scene(robot: RobotModel, movement: LearnedMovement, scene: Scen
     return SceneReproduction(result=res, hands=hands, targets=targets,
                              endpoint_error_m=max(errors), grasp_residual_m=grasp_res,
                              joint_limit_violations=count_limit_violations(robot, res.rollout.q),
-                             q_start=q_start)
+                             q_start=q_start, transfer_steps=n_pre)
 
 
 def random_placements(scene: Scene, n: int, rng: np.random.Generator, radius: float = 0.1,

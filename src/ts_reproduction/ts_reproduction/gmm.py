@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.mixture import GaussianMixture
+from threadpoolctl import threadpool_limits
 
 from ts_reproduction.errors import InputError, InsufficientDataError, SingularCovarianceError
 
@@ -80,7 +81,8 @@ def _scaling(X: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.fl
 
 def _fit_scaled(Z: NDArray[np.float64], n_components: int, reg_covar: float, seed: int,
                 max_iter: int = 100) -> GaussianMixture:
-    with warnings.catch_warnings():
+    # small matrices: one BLAS/OpenMP thread is faster and immune to oversubscription
+    with warnings.catch_warnings(), threadpool_limits(limits=1):
         warnings.simplefilter('ignore', ConvergenceWarning)
         gm = GaussianMixture(n_components=n_components, covariance_type='full',
                              reg_covar=reg_covar, init_params='kmeans', random_state=seed,
@@ -221,7 +223,7 @@ def _proxy_bic_curve(Z: NDArray[np.float64], Zs: NDArray[np.float64], k_top: int
     for k in range(2, min(k_top, Zs.shape[0]) + 1):
         weights, means, covs = _split_largest(gm)
         precisions = np.linalg.inv(covs + reg_covar * np.eye(d)[None])
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), threadpool_limits(limits=1):
             warnings.simplefilter('ignore', ConvergenceWarning)
             gm = GaussianMixture(n_components=k, covariance_type='full', reg_covar=reg_covar,
                                  weights_init=weights, means_init=means,

@@ -73,6 +73,49 @@ def baseline_input(pool: Any, result: Any, held_spaces: Sequence[str]) -> Learni
 
 
 @dataclass
+class SelectionView:
+    """The parts of the selector's result reproduction needs, rebuilt from its topics."""
+
+    selected: list[str]
+    dimension_names: list[str]
+    times: NDArray[np.float64]
+    aligned: NDArray[np.float64]
+    blending: NDArray[np.float64]
+    reference: int
+
+
+def selection_from_topics(pool: Any, selected: Sequence[str], blending_names: Sequence[str],
+                          blending: NDArray[np.float64]) -> SelectionView:
+    """DTW-align the pool demonstrations on the selected spaces as the selector does.
+
+    ``blending`` (T_b, D) with its dimension names from ``/task_space_selector/blending``; it is
+    resampled over normalised time if its length differs from the reference demonstration.
+    """
+    from ts_selector.selection import align_to_reference
+
+    if not selected:
+        raise NoSelectionError('the selection is empty; nothing to reproduce')
+    try:
+        cols = [np.arange(pool.columns(n).start, pool.columns(n).stop) for n in selected]
+    except Exception as err:
+        raise InputError(f'selected task space not in the pool: {err}') from None
+    idx = np.concatenate(cols)
+    names = [pool.dimension_names[i] for i in idx]
+    missing = [n for n in names if n not in blending_names]
+    if missing:
+        raise InputError(f'blending lacks the selected dimensions {missing[:3]}')
+    series = [d.values[:, idx] for d in pool.demonstrations]
+    ref, aligned = align_to_reference(series, series)
+    B = np.asarray(blending, dtype=float)[:, [list(blending_names).index(n) for n in names]]
+    T = aligned.shape[1]
+    if B.shape[0] != T:
+        B = _time_normalised(B, T)
+    times = pool.demonstrations[ref].times.copy()
+    return SelectionView(list(selected), names, times, aligned, B,
+                         int(pool.demonstrations[ref].index))
+
+
+@dataclass
 class DemonstrationScene:
     """Reference scene (start positions of every object in the reference demonstration)."""
 
