@@ -81,6 +81,12 @@ def markers_to_observations(msg: MarkerArray) -> tuple[float, dict[str, Observat
     return stamp_s, observations
 
 
+def markers_to_scales(msg: MarkerArray) -> dict[str, NDArray[np.float64]]:
+    """{object name: marker scale (3,) in metres} of a MarkerArray (object extents)."""
+    return {m.ns: np.array([m.scale.x, m.scale.y, m.scale.z], dtype=float)
+            for m in msg.markers if m.ns}
+
+
 def observations_to_markers(
     stamp: float | Time,
     observations: Mapping[str, Observation],

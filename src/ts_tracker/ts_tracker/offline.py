@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from ts_rosbag import BagError, open_bag
 from ts_tracker import conversions as conv
+from ts_tracker.camera_model import StereoRig
 from ts_tracker.errors import BagInputError, TrackerError
 from ts_tracker.pipeline import PipelineConfig, PipelineOutput, TrackingPipeline
 
@@ -49,7 +50,8 @@ class TrackedBag:
     ``frames``: one (stamp_s, {name: (position (3,), quaternion xyzw (4,))}) per tracked pair;
     ``salient``: (stamp_s, salient object or None) per tracked pair; ``saliency``: per pair the
     saliency of every object; ``segments``: demonstrations from ``/demonstration/index``;
-    ``ground_truth``: ``/sim/ground_truth`` frames if the bag has them; ``dropped``: count per
+    ``ground_truth``: ``/sim/ground_truth`` frames if the bag has them (``ground_truth_scales``:
+    their marker extents); ``dropped``: count per
     reason of inputs that could not be used; ``outputs``: the full pipeline outputs.
     """
 
@@ -58,8 +60,10 @@ class TrackedBag:
     saliency: list[tuple[float, dict[str, float]]] = field(default_factory=list)
     segments: list[DemonstrationSegment] = field(default_factory=list)
     ground_truth: list[tuple[float, dict[str, Observation]]] = field(default_factory=list)
+    ground_truth_scales: dict[str, NDArray[np.float64]] = field(default_factory=dict)
     dropped: Counter[str] = field(default_factory=Counter)
     outputs: list[PipelineOutput] = field(default_factory=list)
+    rig: StereoRig | None = None
 
     def salient_at(self, t: float) -> str | None:
         """The salient object at time ``t`` (the last decision at or before it)."""
@@ -147,6 +151,8 @@ def track_bag(path: str | Path, config: PipelineConfig | None = None,
                         outputs = []
                     else:
                         stamp, observations = conv.markers_to_observations(msg)
+                        for name, scale in conv.markers_to_scales(msg).items():
+                            result.ground_truth_scales.setdefault(name, scale)
                         result.ground_truth.append(
                             (stamp if math.isfinite(stamp) else t_ns * 1e-9, observations)
                         )
@@ -159,6 +165,7 @@ def track_bag(path: str | Path, config: PipelineConfig | None = None,
     except BagError as err:
         raise BagInputError(str(err)) from err
     result.segments = segments_from_indices(index_changes, last_t)
+    result.rig = pipeline.tracker.rig if pipeline.tracker is not None else None
     return result
 
 

@@ -1,0 +1,183 @@
+"""tracker node on a replayed image bag: the same tracks and salient object as the offline
+``track_bag`` (live = offline), bad input warned about and dropped, gaze controller commands."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+import rclpy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import CameraInfo, Image, JointState
+from std_msgs.msg import Float64MultiArray, String
+from visualization_msgs.msg import MarkerArray
+
+from ts_bringup.node_harness import in_process_ros
+from ts_tracker import conversions as conv
+from ts_tracker.camera_model import StereoRig
+from ts_tracker.offline import track_bag
+from ts_tracker.synthetic import Cylinder, render_pair, write_synthetic_bag
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+RELIABLE_50 = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
+SENSOR = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT)
+
+
+class Probe:
+    """In-process node that records tracker output and can publish inputs."""
+
+    def __init__(self, env: dict[str, str]) -> None:
+        in_process_ros(env)
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx)
+        self.node = rclpy.create_node('tracker_probe', context=self.ctx)
+        self.objects: list[tuple[float, dict]] = []
+        self.salient: list[str] = []
+        self.commands: list[tuple[float, float]] = []
+        self.node.create_subscription(MarkerArray, '/tracker/objects', self._on_objects,
+                                      RELIABLE_50)
+        self.node.create_subscription(String, '/attention/salient_object',
+                                      lambda m: self.salient.append(m.data), LATCHED)
+        self.node.create_subscription(Float64MultiArray, '/head_controller/commands',
+                                      lambda m: self.commands.append(tuple(m.data)), 10)
+        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
+        self.executor.add_node(self.node)
+
+    def _on_objects(self, msg: MarkerArray) -> None:
+        self.objects.append(conv.markers_to_observations(msg))
+
+    def spin(self, seconds: float, until=None) -> None:
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline and not (until and until()):
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def close(self) -> None:
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.ctx)
+
+
+def test_live_tracker_equals_offline(ros_graph, tmp_path: Path) -> None:
+    bag = tmp_path / 'synthetic'
+    write_synthetic_bag(bag, frames=60)
+    offline = track_bag(bag)
+    probe = Probe(ros_graph.env)
+    try:
+        ros_graph.start('tracker', 'tracker', '--ros-args', '-p', 'warn_throttle_s:=0.0')
+        ros_graph.wait_log('tracker', 'tracker ready')
+        play = ros_graph.start('play', 'bag_play', str(bag), '--wait-for-subscribers',
+                               '/stereo/left/image_raw/compressed', '/head/joint_states')
+        probe.spin(60.0, until=lambda: play.popen.poll() is not None)
+        assert ros_graph.wait_exit('play') == 0, play.log()
+        probe.spin(10.0, until=lambda: len(probe.objects) >= len(offline.frames))
+    finally:
+        probe.close()
+    live = {round(t, 6): obs for t, obs in probe.objects}
+    assert len(live) >= 0.95 * len(offline.frames)  # best-effort images: allow a rare drop
+    common = 0
+    for stamp, obs in offline.frames:
+        got = live.get(round(stamp, 6))
+        if got is None:
+            continue
+        common += 1
+        assert set(got) == set(obs)
+        for name, (p, q) in obs.items():
+            np.testing.assert_allclose(got[name][0], p, atol=1e-9)
+            np.testing.assert_allclose(got[name][1], q, atol=1e-9)
+    assert common >= 0.95 * len(offline.frames)
+    assert 'red' in probe.salient
+    assert offline.salient_per_segment() == {0: 'red'}
+
+
+def test_bad_input_is_warned_about_and_dropped(ros_graph) -> None:
+    probe = Probe(ros_graph.env)
+    rig = StereoRig.default()
+    pub = {
+        'left': probe.node.create_publisher(Image, '/stereo/left/image_raw', SENSOR),
+        'right': probe.node.create_publisher(Image, '/stereo/right/image_raw', SENSOR),
+        'info_left': probe.node.create_publisher(CameraInfo, '/stereo/left/camera_info', LATCHED),
+        'info_right': probe.node.create_publisher(CameraInfo, '/stereo/right/camera_info',
+                                                  LATCHED),
+        'joints': probe.node.create_publisher(JointState, '/head/joint_states', SENSOR),
+    }
+    scene = [Cylinder('red', (0.0, -0.1, 0.8)), Cylinder('blue', (0.1, 0.2, 0.8))]
+    left, right = render_pair(scene, 0.0, 0.3, rig)
+
+    def send_pair(t: float, left_img=left, right_img=right, encoding='bgr8') -> None:
+        for side, img in (('left', left_img), ('right', right_img)):
+            msg = conv.bgr_to_image(img, t, f'camera_{side}')
+            msg.encoding = encoding
+            pub[side].publish(msg)
+
+    def until_logged(send, pattern: str, timeout: float = 15.0) -> None:
+        # best-effort topics: repeat the input until the tracker reports it
+        deadline = time.monotonic() + timeout
+        while pattern not in ros_graph.processes['tracker'].log():
+            assert time.monotonic() < deadline, f'no {pattern!r} in the tracker log'
+            send()
+            probe.spin(0.2)
+
+    try:
+        ros_graph.start('tracker', 'tracker', '--ros-args', '-p', 'warn_throttle_s:=0.0')
+        ros_graph.wait_log('tracker', 'tracker ready')
+        probe.spin(5.0, until=lambda: all(p.get_subscription_count() > 0 for p in pub.values()))
+        # 1. images before any camera info
+        until_logged(lambda: send_pair(1.0), 'no camera info for the left camera yet')
+        for side, camera in (('left', rig.left), ('right', rig.right)):
+            pub[f'info_{side}'].publish(conv.camera_to_camera_info(camera, f'camera_{side}'))
+        probe.spin(0.5)
+        # 2. NaN head joint state
+        until_logged(lambda: pub['joints'].publish(conv.head_to_joint_state(2.0, float('nan'),
+                                                                            0.3)),
+                     "position of 'head_pan' is nan")
+        # 3. image size that does not match the camera info
+        until_logged(lambda: send_pair(2.0, left[:240, :320], right[:240, :320]),
+                     'but its camera info says 640x480')
+        # 4. an encoding that the tracker does not read
+        until_logged(lambda: send_pair(2.1, encoding='32FC1'),
+                     "unsupported image encoding '32FC1'")
+        # 5. an empty image
+        empty = Image()
+        empty.header.stamp = conv.seconds_to_stamp(2.2)
+        until_logged(lambda: pub['left'].publish(empty), 'empty image')
+        # 6. a good pair is still tracked; the absent colours are named
+        for k in range(5):
+            pub['joints'].publish(conv.head_to_joint_state(3.0 + 0.1 * k, 0.0, 0.3))
+            send_pair(3.0 + 0.1 * k)
+            probe.spin(0.2)
+        probe.spin(3.0, until=lambda: len(probe.objects) >= 3)
+        ros_graph.wait_log('tracker', "object 'green': colour matches nothing in both views")
+        assert ros_graph.processes['tracker'].alive()
+    finally:
+        probe.close()
+    assert len(probe.objects) >= 3
+    _, obs = probe.objects[-1]
+    assert set(obs) == {'red', 'blue'}
+    assert np.linalg.norm(obs['red'][0] - np.array([0.0, -0.1, 0.8])) < 0.005
+
+
+def test_gaze_controller_turns_towards_the_salient_object(ros_graph) -> None:
+    probe = Probe(ros_graph.env)
+    salient = probe.node.create_publisher(String, '/attention/salient_object', LATCHED)
+    objects = probe.node.create_publisher(MarkerArray, '/tracker/objects', RELIABLE_50)
+    joints = probe.node.create_publisher(JointState, '/head/joint_states', SENSOR)
+    target = np.array([0.2, 0.4, 0.8])
+    try:
+        ros_graph.start('gaze', 'gaze_controller')
+        ros_graph.wait_log('gaze', 'gaze_controller ready')
+        probe.spin(1.0)
+        salient.publish(String(data='blue'))
+        for k in range(30):
+            joints.publish(conv.head_to_joint_state(k / 30, 0.0, 0.3))
+            objects.publish(conv.observations_to_markers(
+                k / 30, {'blue': (target, np.array([0.0, 0.0, 0.0, 1.0]))}))
+            probe.spin(1 / 30)
+        probe.spin(2.0, until=lambda: len(probe.commands) > 10)
+    finally:
+        probe.close()
+    assert len(probe.commands) > 10
+    pans = [c[0] for c in probe.commands]
+    assert pans[-1] > pans[0] > -0.01  # turning left (+pan) towards y = +0.4
+    steps = np.abs(np.diff(pans))
+    assert steps.max() <= 1.2 / 30 + 1e-6  # bounded velocity at 30 Hz
