@@ -22,11 +22,11 @@ moving: [green]
 keyframes:
   - {t: 0.0, frame: start, position: [0.0, 0.0, 0.0], tilt_deg: 0}
   - {t: 0.06, frame: start, position: [0.0, 0.0, 0.06], tilt_deg: 0}
-  - {t: 0.2, frame: blue, position: [0.0, -0.10, 0.21], tilt_deg: 0}
-  - {t: 0.4, frame: blue, position: [0.0, -0.07, 0.19], tilt_deg: 95}
-  - {t: 0.7, frame: blue, position: [0.0, -0.06, 0.19], tilt_deg: 105}
-  - {t: 0.88, frame: blue, position: [0.0, -0.09, 0.20], tilt_deg: 20}
-  - {t: 1.0, frame: blue, position: [0.0, -0.10, 0.18], tilt_deg: 0}
+  - {t: 0.2, frame: blue, position: [0.0, -0.11, 0.17], tilt_deg: 0}
+  - {t: 0.4, frame: blue, position: [0.0, -0.08, 0.14], tilt_deg: 95}
+  - {t: 0.7, frame: blue, position: [0.0, -0.07, 0.13], tilt_deg: 105}
+  - {t: 0.88, frame: blue, position: [0.0, -0.10, 0.15], tilt_deg: 20}
+  - {t: 1.0, frame: blue, position: [0.0, -0.11, 0.15], tilt_deg: 0}
 expected_task_spaces:
   - {kind: A.2, objects: [green]}
   - {kind: A.4, objects: [green, blue]}

@@ -87,9 +87,11 @@ def write_scenario_bag(
     frames = frame_times(timeline.duration_s, rate)
     head_dt = 0.5 / rate  # joint states at twice the image rate, one at every image stamp
     last_index = None
-    with BagWriter(path) as bag:
+    # No time-based flushes: chunk boundaries then depend on the content only (reproducible).
+    with BagWriter(path, flush_interval_s=math.inf) as raw_bag:
         for topic, (msgtype, qos) in TOPICS.items():
-            bag.add_topic(topic, msgtype, qos)
+            raw_bag.add_topic(topic, msgtype, qos)
+        bag = _DeterministicWriter(raw_bag)
         for t in frames:
             for sub in (0, 1):
                 ts = t + sub * head_dt
@@ -123,6 +125,56 @@ def write_scenario_bag(
 
 def _ns(t: float) -> int:
     return BAG_EPOCH_NS + round(t * 1e9)
+
+
+_NUMPY_TYPES = {
+    'double': np.float64, 'float': np.float32, 'int8': np.int8, 'uint8': np.uint8,
+    'int16': np.int16, 'uint16': np.uint16, 'int32': np.int32, 'uint32': np.uint32,
+    'int64': np.int64, 'uint64': np.uint64, 'octet': np.uint8, 'byte': np.uint8,
+    'char': np.uint8, 'boolean': np.bool_,
+}
+
+
+class _DeterministicWriter:
+    """Writes messages through rosbags' CDR encoder, so equal messages give equal bytes.
+
+    rclpy's serializer leaves padding bytes uninitialised (``shared/ros2-on-pip.md``), which
+    would make every generated bag differ; rosbags zeroes them. The rclpy message is copied
+    field by field into the rosbags message class of the same type.
+    """
+
+    def __init__(self, bag: BagWriter) -> None:
+        from rosbags.typesys import Stores, get_typestore
+
+        self.bag = bag
+        self.store = get_typestore(Stores.ROS2_JAZZY)
+        self.types = {topic: msgtype for topic, (msgtype, _) in TOPICS.items()}
+
+    def write(self, topic: str, t_ns: int, msg: object) -> None:
+        msgtype = self.types[topic]
+        converted = self._convert(msg, msgtype)
+        self.bag.write_raw(topic, t_ns, self.store.serialize_cdr(converted, msgtype).tobytes())
+
+    def _convert(self, msg: object, msgtype: str) -> object:
+        cls = self.store.types[msgtype]
+        fields = msg.get_fields_and_field_types()  # type: ignore[attr-defined]
+        return cls(**{name: self._value(getattr(msg, name), t) for name, t in fields.items()})
+
+    def _value(self, value: object, field_type: str) -> object:
+        if field_type.startswith('sequence<'):
+            inner = field_type[len('sequence<') : -1].split(',')[0].strip()
+            if inner in _NUMPY_TYPES:
+                return np.array(value, dtype=_NUMPY_TYPES[inner])
+            return [self._value(v, inner) for v in value]  # type: ignore[attr-defined]
+        if field_type.endswith(']'):
+            inner = field_type[: field_type.index('[')]
+            if inner in _NUMPY_TYPES:
+                return np.array(value, dtype=_NUMPY_TYPES[inner])
+            return [self._value(v, inner) for v in value]  # type: ignore[attr-defined]
+        if '/' in field_type:
+            pkg, name = field_type.split('/')[0], field_type.split('/')[-1]
+            return self._convert(value, f'{pkg}/msg/{name}')
+        return value
 
 
 def main(argv: list[str] | None = None) -> int:
