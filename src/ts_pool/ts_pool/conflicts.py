@@ -5,7 +5,8 @@
    ``relative:<a>,<b>`` for A.4/A.5). Known beforehand from the definitions alone: spaces of the
    same group conflict, and position-type groups that close a loop in the graph whose nodes are
    the world and the objects (A.1/A.3 = edge world-o, A.4/A.5 = edge a-b) conflict, e.g. A.1[a],
-   A.1[b] and A.4[a,b] (the paper's example). Roles are resolved per demonstration.
+   A.1[b] and A.4[a,b] (the paper's example). Roles are resolved per demonstration (the
+   ``salients`` arguments take, per demonstration, the salient object or (salient, other)).
 2. Row rank of the stacked task Jacobian of the candidate set (per demonstration, since roles
    may resolve differently): conflicting iff ``rank < rows``, with
    ``rank = #{singular values s > RANK_TOLERANCE * max(s)}``; RANK_TOLERANCE = 1e-9 (the
@@ -20,13 +21,13 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from .task_spaces import TaskSpace, resolve, task_jacobian
+from .task_spaces import Roles, TaskSpace, resolve, task_jacobian
 
 RANK_TOLERANCE = 1e-9
 
 
-def _assignments(salients: Iterable[str | None]) -> list[str | None]:
-    out: list[str | None] = []
+def _assignments(salients: Iterable[Roles]) -> list[Roles]:
+    out: list[Roles] = []
     for s in salients:
         if s not in out:
             out.append(s)
@@ -38,12 +39,12 @@ def _needs_roles(spaces: Sequence[TaskSpace]) -> bool:
 
 
 def jacobian_full_row_rank(
-    spaces: Sequence[TaskSpace], objects: list[str], salients: Iterable[str | None]
+    spaces: Sequence[TaskSpace], objects: list[str], salients: Iterable[Roles]
 ) -> bool:
     """True iff the stacked task Jacobian has full row rank in every demonstration."""
     if not spaces:
         return True
-    assignments = _assignments(salients) if _needs_roles(spaces) else [None]
+    assignments: list[Roles] = _assignments(salients) if _needs_roles(spaces) else [None]
     for salient in assignments:
         J = np.vstack([task_jacobian(s, salient, objects) for s in spaces])
         sv = np.linalg.svd(J, compute_uv=False)
@@ -61,10 +62,10 @@ def _find(parent: dict[str, str], node: str) -> str:
 
 
 def predefined_conflict(
-    spaces: Sequence[TaskSpace], objects: list[str], salients: Iterable[str | None]
+    spaces: Sequence[TaskSpace], objects: list[str], salients: Iterable[Roles]
 ) -> bool:
     """True iff the candidate set conflicts by the predefined group rules (module doc)."""
-    assignments = _assignments(salients) if _needs_roles(spaces) else [None]
+    assignments: list[Roles] = _assignments(salients) if _needs_roles(spaces) else [None]
     for salient in assignments:
         parents: dict[str, dict[str, str]] = {'position': {}, 'orientation': {}}
         for space in spaces:
@@ -101,7 +102,7 @@ def redundant(
     candidate: TaskSpace,
     basis: Sequence[TaskSpace],
     objects: list[str],
-    salients: Iterable[str | None],
+    salients: Iterable[Roles],
 ) -> bool:
     """True iff the rows of ``candidate``'s Jacobian lie in the span of the ``basis`` rows in
     every demonstration, i.e. the basis spaces (for example the selected spaces plus the task
@@ -109,7 +110,7 @@ def redundant(
     if not basis:
         return False
     spaces = [*basis, candidate]
-    assignments = _assignments(salients) if _needs_roles(spaces) else [None]
+    assignments: list[Roles] = _assignments(salients) if _needs_roles(spaces) else [None]
     for salient in assignments:
         B = np.vstack([task_jacobian(s, salient, objects) for s in basis])
         C = task_jacobian(candidate, salient, objects)

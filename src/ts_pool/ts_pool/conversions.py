@@ -99,6 +99,7 @@ def messages_to_pool(trajectories: Mapping[int, JointTrajectory] | Sequence[Join
     names = [d for s in spaces for d in s.dimension_names]
     dt = float(desc['dt'])
     salients = {int(k): v for k, v in (desc.get('salient_objects') or {}).items()}
+    others = {int(k): v for k, v in (desc.get('other_objects') or {}).items()}
     demos = []
     for index in desc['demonstrations']:
         index = int(index)
@@ -121,6 +122,7 @@ def messages_to_pool(trajectories: Mapping[int, JointTrajectory] | Sequence[Join
             raise PoolMessageError(
                 f'pool trajectory of demonstration {index} holds NaN or inf (point {bad})')
         demos.append(PoolDemonstration(index=index, times=np.arange(len(values)) * dt,
-                                       values=values, salient=salients.get(index)))
+                                       values=values, salient=salients.get(index),
+                                       other=others.get(index)))
     rejected = [(int(k), str(v)) for k, v in (desc.get('rejected') or {}).items()]
     return TaskSpacePool(spaces, demos, dt, [str(o) for o in desc['objects']], rejected)

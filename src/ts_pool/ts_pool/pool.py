@@ -19,7 +19,14 @@ from .conflicts import conflict_groups
 from .demonstration import RawDemonstration, check_demonstrations
 from .errors import DemonstrationRejected, PoolError
 from .resampling import ResampleConfig, resample
-from .task_spaces import KINDS, TaskSpace, build_task_spaces, make_space, map_demonstration
+from .task_spaces import (
+    KINDS,
+    TaskSpace,
+    build_task_spaces,
+    make_space,
+    map_demonstration,
+    nearest_other,
+)
 
 
 @dataclass(frozen=True)
@@ -34,12 +41,14 @@ class PoolConfig:
 
 @dataclass
 class PoolDemonstration:
-    """One demonstration of the pool: ``values`` (N, D) on ``times`` (N,) = k * dt."""
+    """One demonstration of the pool: ``values`` (N, D) on ``times`` (N,) = k * dt; the roles
+    ``salient`` and ``other`` (the non-salient object nearest to the salient one)."""
 
     index: int
     times: NDArray[np.float64]
     values: NDArray[np.float64]
     salient: str | None
+    other: str | None = None
 
 
 @dataclass
@@ -69,6 +78,11 @@ class TaskSpacePool:
     def salients(self) -> list[str | None]:
         """Salient object of each demonstration."""
         return [d.salient for d in self.demonstrations]
+
+    @property
+    def roles(self) -> list[tuple[str | None, str | None]]:
+        """(salient, other) of each demonstration."""
+        return [(d.salient, d.other) for d in self.demonstrations]
 
     def space(self, name: str) -> TaskSpace:
         """The task space called ``name``."""
@@ -104,6 +118,7 @@ class TaskSpacePool:
             ],
             'objects': list(self.objects),
             'salient_objects': {int(d.index): d.salient for d in self.demonstrations},
+            'other_objects': {int(d.index): d.other for d in self.demonstrations},
             'demonstrations': [int(d.index) for d in self.demonstrations],
             'rejected': {int(i): r for i, r in self.rejected},
             'dt': float(self.dt),
@@ -162,14 +177,17 @@ def build_pool(raw: Sequence[RawDemonstration], config: PoolConfig | None = None
     if not accepted:
         reasons = '; '.join(f'{i}: {r}' for i, r in rejected)
         raise PoolError(f'every demonstration was rejected ({reasons})')
+    for d in accepted:
+        d.other = nearest_other(d.salient, d.positions) if d.salient else None
     spaces = build_task_spaces(objects, [d.salient for d in accepted], config.kinds,
-                               config.role_spaces)
+                               config.role_spaces, [d.other for d in accepted])
     pool_demos = [
         PoolDemonstration(
             index=d.index,
             times=d.times,
             values=np.hstack([map_demonstration(s, d, objects) for s in spaces]),
             salient=d.salient,
+            other=d.other,
         )
         for d in accepted
     ]

@@ -39,13 +39,14 @@ class ResampleConfig:
 @dataclass
 class ResampledDemonstration:
     """A demonstration on the uniform grid: ``times`` (N,), per object ``positions`` (N, 3) and
-    ``axes`` (N, 3) unit principal axes, all finite."""
+    ``axes`` (N, 3) unit principal axes, all finite; ``salient`` and ``other`` roles."""
 
     index: int
     times: NDArray[np.float64]
     positions: dict[str, NDArray[np.float64]]
     axes: dict[str, NDArray[np.float64]]
     salient: str | None
+    other: str | None = None
 
 
 def principal_axis(quaternions: NDArray[np.float64]) -> NDArray[np.float64]:

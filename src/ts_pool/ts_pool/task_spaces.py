@@ -97,8 +97,24 @@ def make_space(kind: str, objects: tuple[str, ...], alias_of: str = '') -> TaskS
     )
 
 
-def resolve(space: TaskSpace, salient: str | None, objects: list[str]) -> tuple[str, ...]:
-    """The concrete objects of ``space`` in a demonstration with this salient object."""
+Roles = str | None | tuple[str | None, str | None]
+"""Role assignment of one demonstration: the salient object, or (salient, other)."""
+
+
+def split_roles(roles: Roles) -> tuple[str | None, str | None]:
+    """(salient, other) of a role assignment."""
+    if isinstance(roles, tuple):
+        return roles
+    return roles, None
+
+
+def resolve(space: TaskSpace, roles: Roles, objects: list[str]) -> tuple[str, ...]:
+    """The concrete objects of ``space`` in a demonstration with these roles.
+
+    ``other`` is the given other object or, without one, the single non-salient object of a
+    two-object scene.
+    """
+    salient, other = split_roles(roles)
     out = []
     for o in space.objects:
         if o == 'salient':
@@ -106,13 +122,27 @@ def resolve(space: TaskSpace, salient: str | None, objects: list[str]) -> tuple[
                 raise PoolError(f'{space.name} needs a salient object, none was announced')
             out.append(salient)
         elif o == 'other':
-            rest = [n for n in objects if n != salient]
-            if len(rest) != 1:
-                raise PoolError(f'{space.name} needs exactly two objects, scene has {objects}')
-            out.append(rest[0])
+            if other is None:
+                rest = [n for n in objects if n != salient]
+                if len(rest) != 1:
+                    raise PoolError(f'{space.name} needs the other object of each demonstration '
+                                    f'(scene has {objects})')
+                other = rest[0]
+            out.append(other)
         else:
             out.append(o)
     return tuple(out)
+
+
+def nearest_other(salient: str, positions: dict[str, NDArray[np.float64]]) -> str | None:
+    """The ``other`` role: the non-salient object closest to the salient one on average over
+    the demonstration (in a two-object scene simply the other object)."""
+    rest = sorted(n for n in positions if n != salient)
+    if not rest or salient not in positions:
+        return None
+    p = positions[salient]
+    dist = [float(np.mean(np.linalg.norm(positions[n] - p, axis=1))) for n in rest]
+    return rest[int(np.argmin(dist))]
 
 
 def build_task_spaces(
@@ -120,14 +150,15 @@ def build_task_spaces(
     salients: list[str | None],
     kinds: tuple[str, ...] = KINDS,
     role_spaces: bool = True,
+    others: list[str | None] | None = None,
 ) -> list[TaskSpace]:
     """Table I for all ``objects`` and all pairs, plus role-based spaces (see module doc).
 
     Role-based spaces need a salient object in every demonstration (``salients``): A.1, A.2,
-    A.3 of ``salient`` (and of ``other`` in a two-object scene), A.5[salient,other] in a
-    two-object scene, else A.5[salient,o] for every object o that is never the salient one. A
-    role space whose roles resolve to the same objects in every demonstration gets ``alias_of``
-    = the equal named space.
+    A.3 of ``salient`` and, when the ``other`` object is known in every demonstration (``others``;
+    two-object scenes always), of ``other`` and A.5[salient,other]; with more than two objects
+    also A.5[salient,o] for every object o that is never the salient one. A role space whose roles
+    resolve to the same objects in every demonstration gets ``alias_of`` = the equal named space.
     """
     objs = sorted(objects)
     spaces: list[TaskSpace] = []
@@ -139,24 +170,28 @@ def build_task_spaces(
     have_roles = role_spaces and bool(salients) and all(s is not None for s in salients)
     if not have_roles:
         return spaces
+    if others is None or len(others) != len(salients) or any(o is None for o in others):
+        # without positions: in a two-object scene the other object, else unknown
+        others = [next((o for o in objs if o != s), None) if len(objs) == 2 else None
+                  for s in salients]
+    have_other = all(o is not None for o in others)
     constant = salients[0] if len(set(salients)) == 1 else None
-    other = None
-    if constant and len(objs) == 2:
-        other = next(o for o in objs if o != constant)
-    roles = ('salient', 'other') if len(objs) == 2 else ('salient',)
+    pairs = list(zip(salients, others, strict=True))
+    constant_other = others[0] if have_other and len(set(pairs)) == 1 else None
+    roles = ('salient', 'other') if have_other else ('salient',)
     for kind in ('A.1', 'A.2', 'A.3'):
         if kind in kinds:
             for role in roles:
-                concrete = constant if role == 'salient' else other
+                concrete = constant if role == 'salient' else constant_other
                 alias = space_name(kind, (concrete,)) if concrete else ''
                 spaces.append(make_space(kind, (role,), alias_of=alias))
     if 'A.5' in kinds:
-        if len(objs) == 2:
+        if have_other:
             alias = ''
-            if constant:
-                alias = space_name('A.4', tuple(sorted(objs)))
+            if constant and constant_other:
+                alias = space_name('A.4', tuple(sorted((constant, constant_other))))
             spaces.append(make_space('A.5', ('salient', 'other'), alias_of=alias))
-        else:
+        if len(objs) > 2:
             for o in objs:
                 if o in salients:
                     continue
@@ -178,7 +213,7 @@ def tilt_vector(axes: NDArray[np.float64]) -> NDArray[np.float64]:
 def map_demonstration(space: TaskSpace, demo: ResampledDemonstration,
                       objects: list[str]) -> NDArray[np.float64]:
     """T_ij (eq. 3-4): the demonstration mapped into ``space``, shape (N, len(dims))."""
-    conc = resolve(space, demo.salient, objects)
+    conc = resolve(space, (demo.salient, demo.other), objects)
     pos = demo.positions
     if space.kind == 'A.1':  # A.1 absolute position
         return pos[conc[0]].copy()
@@ -191,10 +226,10 @@ def map_demonstration(space: TaskSpace, demo: ResampledDemonstration,
     return pos[conc[0]] - pos[conc[1]]
 
 
-def task_jacobian(space: TaskSpace, salient: str | None, objects: list[str]) -> NDArray[np.float64]:
+def task_jacobian(space: TaskSpace, roles: Roles, objects: list[str]) -> NDArray[np.float64]:
     """d tau / d raw state (len(dims), 5 * len(objects)) in a demonstration (module doc)."""
     objs = sorted(objects)
-    conc = resolve(space, salient, objs)
+    conc = resolve(space, roles, objs)
     J = np.zeros((len(space.dims), RAW_COLUMNS_PER_OBJECT * len(objs)))
 
     def col(name: str, orientation: bool) -> int:

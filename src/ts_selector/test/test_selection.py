@@ -158,3 +158,17 @@ def test_json_fields(leapfrog) -> None:
     for key in ('name', 'kind', 'objects', 'scores', 'selected', 'conflict_group', 'rank'):
         assert key in entry
     assert entry['kind'] == 'A.5' and entry['objects'] == ['salient', 'other']
+
+
+def test_leapfrog_among_static_distractors_uses_the_nearest_other(leapfrog) -> None:
+    rng = np.random.default_rng(8)
+    demos = leapfrog(seed=6)
+    for d in demos:
+        n = len(d.times)
+        for name in ('blue', 'yellow'):
+            p = np.array([rng.uniform(0.5, 0.8), rng.uniform(-0.4, 0.4), 0.75])
+            d.positions[name] = p + rng.normal(0.0, 0.002, (n, 3))
+            d.orientations[name] = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
+    pool = build_pool(demos)
+    assert [d.other for d in pool.demonstrations] == ['green', 'red', 'green', 'red']
+    assert select(pool).selected == ['A.5[salient,other]']

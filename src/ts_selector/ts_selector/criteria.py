@@ -205,10 +205,11 @@ class AttentionCriterion:
         out = {}
         for space in pool.task_spaces:
             hits = 0
-            for s in salients:
+            for roles in pool.roles:
+                s = roles[0]
                 if s is None:
                     continue
-                if 'salient' in space.objects or s in resolve(space, s, pool.objects):
+                if 'salient' in space.objects or s in resolve(space, roles, pool.objects):
                     hits += 1
             out[space.name] = hits / len(salients)
         return out

@@ -160,8 +160,8 @@ def combine(scores: dict[str, float], weights: dict[str, float],
 
 def _conflicts(method: str, spaces: Sequence[TaskSpace], pool: TaskSpacePool) -> bool:
     if method == 'predefined':
-        return predefined_conflict(spaces, pool.objects, pool.salients)
-    return not jacobian_full_row_rank(spaces, pool.objects, pool.salients)
+        return predefined_conflict(spaces, pool.objects, pool.roles)
+    return not jacobian_full_row_rank(spaces, pool.objects, pool.roles)
 
 
 def align_to_reference(
@@ -237,7 +237,7 @@ def select(
         elif _conflicts(config.conflict_method, [*chosen, s], pool):
             winners = [c.name for c in chosen if _conflicts(config.conflict_method, [c, s], pool)]
             reason = f'conflicts with {", ".join(winners or [c.name for c in chosen])}'
-        elif chosen and redundant(s, [*chosen, *static], pool.objects, pool.salients):
+        elif chosen and redundant(s, [*chosen, *static], pool.objects, pool.roles):
             reason = f'redundant: determined by {", ".join(c.name for c in chosen)} and the ' \
                      'static task spaces'
         else:
