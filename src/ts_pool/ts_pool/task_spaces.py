@@ -4,8 +4,9 @@ Task space names are ``<kind>[<obj>,...]``: ``A.1[red]`` absolute position, ``A.
 absolute orientation, ``A.3[red]`` position relative to the beginning, ``A.4[blue,red]`` relative
 position of a pair (first minus second, names sorted), ``A.5[salient,green]`` position of the
 salient object relative to ``green``. Role-based spaces use the roles ``salient`` (the salient
-object of each demonstration) and ``other`` (in a two-object scene, the object that is not
-salient), so that demonstrations in which different objects move can agree (paper, leapfrog).
+object of each demonstration) and ``other`` (the non-salient object nearest to the salient one
+on average over the demonstration; in a two-object scene the object that is not salient), so
+that demonstrations in which different objects move can agree (paper, leapfrog).
 
 Dimensions are ``<task space>/<axis>``: positions have axes ``x, y, z`` (metres, world).
 Orientations (A.2) have axes ``rx, ry`` (radians): the tilt vector, i.e. the rotation vector of the
