@@ -33,8 +33,13 @@ if [ ! -x "$venv/bin/python" ] || [ "$(cat "$venv/.lock-stamp" 2>/dev/null)" != 
   }
   say "creating $venv with $py"
   [ -x "$venv/bin/python" ] || "$py" -m venv "$venv"
-  "$venv/bin/python" -m pip install -q --disable-pip-version-check 'pip==26.3' 'setuptools==79.0.1' 'wheel==0.48.0'
-  "$venv/bin/python" -m pip install -q --disable-pip-version-check -r requirements.lock
+  pip_log="$root/log-pip-install.txt"
+  { "$venv/bin/python" -m pip install -q --disable-pip-version-check \
+      'pip==26.3' 'setuptools==79.0.1' 'wheel==0.48.0' &&
+    "$venv/bin/python" -m pip install -q --disable-pip-version-check -r requirements.lock
+  } >"$pip_log" 2>&1 || {
+    grep -v 'is ignored: it is neither a file nor a directory' "$pip_log" >&2
+    echo "bootstrap: installing requirements.lock failed (full log: $pip_log)" >&2; exit 2; }
   echo "$lock_stamp" > "$venv/.lock-stamp"
 fi
 

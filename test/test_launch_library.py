@@ -32,29 +32,47 @@ def _descendants(pid: int) -> list[psutil.Process]:
         return []
 
 
+def _cmdline(process: psutil.Process) -> str:
+    try:
+        return ' '.join(process.cmdline())
+    except psutil.Error:
+        return ''
+
+
+def _running(process: psutil.Process) -> bool:
+    try:
+        return process.is_running() and process.status() != psutil.STATUS_ZOMBIE
+    except psutil.Error:
+        return False
+
+
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
 @pytest.mark.timeout(90)
 def test_interrupted_launch_script_leaves_no_child(ros_graph, tmp_path, sig):
     bag = tmp_path / 'long'
     _long_bag(bag)
+    launch_logs = tmp_path / 'launch_logs'
     script = ros_graph.start('replay', str(LAUNCH / 'replay.sh'), str(bag),
                              '--record', str(tmp_path / 'out'), '/numbers',
-                             '--', '--wait-for-subscribers', '/numbers')
-    deadline = time.monotonic() + 30
-    children: list[psutil.Process] = []
+                             '--', '--wait-for-subscribers', '/numbers',
+                             extra_env={'TS_LOG_DIR': str(launch_logs)})
+    recorder_log = launch_logs / 'recorder.log'
+    deadline = time.monotonic() + 40
     while time.monotonic() < deadline:
-        children = _descendants(script.popen.pid)
-        names = ' '.join(' '.join(c.cmdline()) for c in children if c.is_running())
-        if 'bag_play' in names and 'bag_record' in names:
+        if recorder_log.exists() and 'subscribed to /numbers' in recorder_log.read_text():
             break
         time.sleep(0.1)
-    assert any('bag_play' in ' '.join(c.cmdline()) for c in children), script.log()
-    time.sleep(2.0)
+    else:
+        pytest.fail(f'recorder never subscribed:\n{script.log()}')
+    time.sleep(1.0)  # the player is now publishing
+    children = _descendants(script.popen.pid)
+    commands = ' '.join(_cmdline(c) for c in children)
+    assert 'bag_play' in commands and 'bag_record' in commands, commands
     os.kill(script.popen.pid, sig)  # the script itself, as a user's Ctrl-C or a supervisor would
     script.popen.wait(timeout=20)
     time.sleep(0.3)
-    alive = [c for c in children if c.is_running() and c.status() != psutil.STATUS_ZOMBIE]
-    assert not alive, [c.cmdline() for c in alive]
+    alive = [c for c in children if _running(c)]
+    assert not alive, [_cmdline(c) for c in alive]
     # What was recorded before the interruption is a complete, readable bag.
     info = subprocess.run([str(Path(os.sys.executable).parent / 'bag_info'),
                            str(tmp_path / 'out')], capture_output=True, text=True,

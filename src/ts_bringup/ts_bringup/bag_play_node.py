@@ -9,9 +9,12 @@ messages, so a subscriber whose queue is at least that deep loses nothing).
 from __future__ import annotations
 
 import sys
+import threading
 import time
 from collections import Counter
+from collections.abc import Iterator
 from dataclasses import dataclass
+from queue import Empty, Queue
 
 from .cli_args import OneLineArgumentParser, parse_remaps, strip_ros_args
 
@@ -144,6 +147,7 @@ def play(options: PlayOptions, ros_args: list[str] | None = None) -> int:
     rc = 0
     wall_start = time.monotonic()
     played_span_ns = 0
+    lateness = 0.0
     try:
         if not _wait_for_subscribers(node, options):
             rc = 1
@@ -155,9 +159,7 @@ def play(options: PlayOptions, ros_args: list[str] | None = None) -> int:
             t0_wall = time.monotonic()
             next_clock = t0_wall
             since_ack = 0
-            for topic, t_ns, data, _ in bag.raw_messages(list(publishers), start_ns=start_ns):
-                if t_ns < start_ns:
-                    continue
+            for topic, t_ns, data in _read_ahead(bag, list(publishers), start_ns):
                 if not options.max_speed:
                     due = t0_wall + (t_ns - start_ns) / 1e9 / options.rate
                     while clock_pub is not None and next_clock < due:
@@ -166,9 +168,10 @@ def play(options: PlayOptions, ros_args: list[str] | None = None) -> int:
                             (time.monotonic() - t0_wall) * options.rate * 1e9))
                         next_clock += 1.0 / options.clock_hz
                     _sleep_until(due)
+                    lateness = max(lateness, time.monotonic() - due)
                 elif clock_pub is not None:
                     _publish_clock(clock_pub, t_ns)
-                publishers[topic].publish(bytes(data))
+                publishers[topic].publish(data)
                 counts[topic] += 1
                 played_span_ns = max(played_span_ns, t_ns - start_ns)
                 if options.max_speed:
@@ -192,12 +195,50 @@ def play(options: PlayOptions, ros_args: list[str] | None = None) -> int:
         per_topic = ', '.join(f'{t}: {n}' for t, n in sorted(counts.items()))
         achieved = (played_span_ns / 1e9) / wall if wall > 0 else 0.0
         print(f'bag_play: played {total} messages in {wall:.3f} s '
-              f'({total / wall if wall > 0 else 0.0:.1f} msg/s, {achieved:.2f}x recorded time) '
+              f'({total / wall if wall > 0 else 0.0:.1f} msg/s, {achieved:.2f}x recorded time, '
+              f'max lateness {lateness * 1000:.1f} ms) '
               f'[{per_topic}]', flush=True)
         bag.close()
         node.destroy_node()
         rclpy.try_shutdown()
     return rc
+
+
+def _read_ahead(bag: object, topics: list[str], start_ns: int,
+                depth: int = 512) -> Iterator[tuple[str, int, bytes]]:
+    """The bag's messages from ``start_ns`` on, read and decompressed by a background thread.
+
+    Reading a chunk takes milliseconds; doing it between two due times would make the replay
+    late. The bounded queue keeps memory flat whatever the bag's size.
+    """
+    queue: Queue[tuple[str, int, bytes] | BaseException | None] = Queue(maxsize=depth)
+    stop = threading.Event()
+
+    def produce() -> None:
+        try:
+            for topic, t_ns, data, _ in bag.raw_messages(topics, start_ns=start_ns):  # type: ignore[attr-defined]
+                if stop.is_set():
+                    return
+                if t_ns >= start_ns:
+                    queue.put((topic, t_ns, bytes(data)))
+            queue.put(None)
+        except BaseException as err:  # handed to the consumer, which re-raises it
+            queue.put(err)
+
+    thread = threading.Thread(target=produce, name='bag_read_ahead', daemon=True)
+    thread.start()
+    try:
+        while (item := queue.get()) is not None:
+            if isinstance(item, BaseException):
+                raise item
+            yield item
+    finally:
+        stop.set()
+        while thread.is_alive():
+            try:
+                queue.get_nowait()
+            except Empty:
+                thread.join(timeout=0.05)
 
 
 def _publish_clock(pub: object, t_ns: int) -> None:

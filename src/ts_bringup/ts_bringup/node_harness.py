@@ -89,7 +89,8 @@ class RosGraph:
     def env(self) -> dict[str, str]:
         return ros_environment(self.domain_id, self.log_dir)
 
-    def start(self, name: str, exe: str, *args: str, cwd: Path | None = None) -> NodeProcess:
+    def start(self, name: str, exe: str, *args: str, cwd: Path | None = None,
+              extra_env: dict[str, str] | None = None) -> NodeProcess:
         """Start ``exe args`` in its own process group, output to ``<log_dir>/<name>.log``."""
         log_path = self.log_dir / f'{name}.log'
         log_file = log_path.open('wb')
@@ -97,7 +98,7 @@ class RosGraph:
             [*resolve_executable(exe), *args],
             stdout=log_file,
             stderr=subprocess.STDOUT,
-            env=self.env,
+            env={**self.env, **(extra_env or {})},
             cwd=cwd,
             start_new_session=True,
         )
