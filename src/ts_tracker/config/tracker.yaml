@@ -3,12 +3,12 @@
 tracker:
   ros__parameters:
     segmentation: {downscale: 2, morphology_kernel: 3, roi_margin_px: 4, max_candidates: 3,
-      edge_ramp: 0.0}
+      edge_ramp: 0.0, border_margin_px: 1}
     stereo: {epipolar_tolerance_px: 3.0, epipolar_fraction: 0.25, min_depth_m: 0.25,
       max_depth_m: 4.0, max_area_ratio: 2.0, plane_sigma: 0.002, ends_sigma: 1.0}
     saliency: {window_s: 0.6, time_constant_s: 0.2, detrend: true, position_weight: 10000.0,
       orientation_weight: 10.0, min_saliency: 0.5, hysteresis_margin: 0.7, hold_time_constant_s: 3.0,
-      lost_timeout_s: 2.0, min_samples: 4, max_speed_mps: 3.0}
+      lost_timeout_s: 2.0, min_samples: 4, max_speed_mps: 1.5}
     head:
       base_position: [-1.0, 0.0, 1.2]
       base_yaw: 0.0
@@ -28,25 +28,25 @@ tracker:
       hsv_ranges: [0, 120, 60, 8, 255, 255, 170, 120, 60, 179, 255, 255]
       min_area_px: 40.0
       max_area_px: 80000.0
-      min_elongation: 1.4
+      min_elongation: 2.0
       rgba: [0.9, 0.1, 0.1, 1.0]
     green:
       hsv_ranges: [45, 100, 50, 80, 255, 255]
       min_area_px: 40.0
       max_area_px: 80000.0
-      min_elongation: 1.4
+      min_elongation: 2.0
       rgba: [0.1, 0.8, 0.2, 1.0]
     blue:
       hsv_ranges: [100, 120, 50, 128, 255, 255]
       min_area_px: 40.0
       max_area_px: 80000.0
-      min_elongation: 1.4
+      min_elongation: 2.0
       rgba: [0.1, 0.3, 0.9, 1.0]
     yellow:
       hsv_ranges: [20, 120, 80, 35, 255, 255]
       min_area_px: 40.0
       max_area_px: 80000.0
-      min_elongation: 1.4
+      min_elongation: 2.0
       rgba: [0.95, 0.85, 0.1, 1.0]
     image_transport: auto
     pan_joint: head_pan

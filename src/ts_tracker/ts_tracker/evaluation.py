@@ -4,7 +4,7 @@ Measures what issue 3 asks: 3D position RMSE for objects 0.8-1.5 m from the came
 the head moves), axis error of elongated objects, detection rate of objects that are fully in
 both views and not occluded, and how fast the shaken object becomes salient. Occlusion and
 visibility are decided geometrically from the ground truth: each object is a sphere of its
-largest half extent, projected with the calibration and the head pose of the frame.
+bounding sphere, projected with the calibration and the head pose of the frame.
 """
 
 from __future__ import annotations
@@ -108,7 +108,7 @@ def evaluate(bag: TrackedBag, rig: StereoRig, geometry: HeadGeometry,
     """Compare a bag tracked with ``keep_outputs=True`` with its ground truth."""
     truth_at = {round(t, 6): obs for t, obs in bag.ground_truth}
     scales = bag.ground_truth_scales
-    radii = {n: 0.5 * float(max(s)) for n, s in scales.items()}
+    radii = {n: 0.5 * float(np.linalg.norm(s)) for n, s in scales.items()}  # bounding sphere
     elongated = {n for n, s in scales.items() if s[2] >= elongated_ratio * max(s[0], s[1])}
     objects: dict[str, ObjectAccuracy] = {}
     previous: tuple[float, float, float] | None = None

@@ -162,7 +162,8 @@ class TrackingPipeline:
             self._errors.append(err)
             return None
         saliency = self.saliency.update(
-            stamp, {n: (p.position, p.axis) for n, p in frame.objects.items()}
+            stamp, {n: (p.position, p.axis if p.axis_measured else None)
+                    for n, p in frame.objects.items()}
         )
         return PipelineOutput(frame, saliency, pan, tilt)
 

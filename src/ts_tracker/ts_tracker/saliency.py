@@ -47,7 +47,7 @@ class SaliencyConfig:
     hold_time_constant_s: float = 3.0
     lost_timeout_s: float = 2.0
     min_samples: int = 4
-    max_speed_mps: float = 3.0
+    max_speed_mps: float = 1.5
 
     def __post_init__(self) -> None:
         if self.window_s <= 0.0 or self.time_constant_s <= 0.0 or self.hold_time_constant_s <= 0:
@@ -95,7 +95,7 @@ class SaliencyEstimator:
 
     def __init__(self, config: SaliencyConfig | None = None) -> None:
         self.config = config or SaliencyConfig()
-        self._history: dict[str, deque[tuple[float, Array, Array]]] = {}
+        self._history: dict[str, deque[tuple[float, Array, Array | None]]] = {}
         self._last_seen: dict[str, float] = {}
         self._salient: str | None = None
         self._held = 0.0
@@ -113,10 +113,11 @@ class SaliencyEstimator:
         self._last_stamp = None
 
     def update(
-        self, stamp: float, observations: Mapping[str, tuple[Array, Array]]
+        self, stamp: float, observations: Mapping[str, tuple[Array, Array | None]]
     ) -> SaliencyState:
-        """Add the objects seen at ``stamp`` ({name: (position (3,), unit axis (3,))}) and return
-        the saliency of every object and the salient one after hysteresis."""
+        """Add the objects seen at ``stamp`` ({name: (position (3,), unit axis (3,) or None when
+        not measured)}) and return the saliency of every object and the salient one after
+        hysteresis."""
         c = self.config
         if self._last_stamp is not None and stamp < self._last_stamp - 1e-9:
             self.reset()  # time went backwards (bag restarted): start over
@@ -127,7 +128,8 @@ class SaliencyEstimator:
                 jump = float(np.linalg.norm(np.asarray(position, float) - p_last))
                 if jump > c.max_speed_mps * max(stamp - t_last, 1e-3):
                     history.clear()  # re-placed or re-identified: not a movement
-            history.append((float(stamp), np.asarray(position, float), np.asarray(axis, float)))
+            history.append((float(stamp), np.asarray(position, float),
+                            None if axis is None else np.asarray(axis, float)))
             self._last_seen[name] = float(stamp)
         saliency: dict[str, float] = {}
         var_pos: dict[str, float] = {}
@@ -140,11 +142,17 @@ class SaliencyEstimator:
                 continue
             times = np.array([h[0] for h in history])
             positions = np.array([h[1] for h in history])
-            axes = np.array([h[2] for h in history])
-            axes = axes * np.sign(axes @ axes[-1] + 1e-12)[:, None]  # one sign per window
             var_pos[name] = weighted_variance(times, positions, stamp, c.time_constant_s,
                                               c.detrend)
-            var_ori[name] = weighted_variance(times, axes, stamp, c.time_constant_s, c.detrend)
+            # orientation only from measured axes, and only when most samples have one (an
+            # object that is elongated in some views only would add noise, not motion)
+            measured = [k for k, h in enumerate(history) if h[2] is not None]
+            var_ori[name] = 0.0
+            if len(measured) >= max(c.min_samples, len(history) // 2 + 1):
+                axes = np.array([history[k][2] for k in measured])
+                axes = axes * np.sign(axes @ axes[-1] + 1e-12)[:, None]  # one sign per window
+                var_ori[name] = weighted_variance(times[measured], axes, stamp,
+                                                  c.time_constant_s, c.detrend)
             saliency[name] = (c.position_weight * var_pos[name]
                               + c.orientation_weight * var_ori[name])
         switched = self._apply_hysteresis(stamp, saliency)

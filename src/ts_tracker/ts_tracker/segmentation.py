@@ -32,7 +32,7 @@ class ObjectColour:
     hsv_ranges: tuple[HsvRange, ...]
     min_area_px: float = 40.0
     max_area_px: float = 80000.0
-    min_elongation: float = 1.4
+    min_elongation: float = 2.0
     rgba: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
 
     def __post_init__(self) -> None:
@@ -61,13 +61,16 @@ class ObjectColour:
 class SegmentationConfig:
     """How a view is segmented: downscale factor, morphology kernel (coarse pixels), ROI margin
     (full-resolution pixels), the number of candidate blobs kept per object and the half width of
-    the saturation/value ramp of the soft full-resolution membership (0 = binary mask)."""
+    the saturation/value ramp of the soft full-resolution membership (0 = binary mask). Blobs
+    reaching within ``border_margin_px`` of the image border are cut off and dropped (their
+    centroid would be biased); -1 keeps them."""
 
     downscale: int = 2
     morphology_kernel: int = 3
     roi_margin_px: int = 4
     max_candidates: int = 3
     edge_ramp: float = 0.0
+    border_margin_px: int = 1
 
     def __post_init__(self) -> None:
         if self.downscale not in (1, 2, 4):
@@ -107,6 +110,7 @@ class ViewDetections:
 
     blobs: dict[str, list[Blob]] = field(default_factory=dict)
     matched_px: dict[str, int] = field(default_factory=dict)
+    cut_by_border: dict[str, int] = field(default_factory=dict)
 
 
 def threshold(hsv: NDArray[np.uint8], ranges: Sequence[HsvRange]) -> NDArray[np.uint8]:
@@ -216,11 +220,22 @@ class ViewSegmenter:
                     if not (obj.min_area_px <= areas[i] <= obj.max_area_px):
                         continue
                     blob = self._refine(image_bgr, obj, contours[i], margin)
-                    if blob is not None and obj.min_area_px <= blob.area <= obj.max_area_px:
-                        blobs.append(blob)
+                    if blob is None or not (obj.min_area_px <= blob.area <= obj.max_area_px):
+                        continue
+                    if self._cut_by_border(blob, width, height):
+                        out.cut_by_border[obj.name] = out.cut_by_border.get(obj.name, 0) + 1
+                        continue
+                    blobs.append(blob)
             blobs.sort(key=lambda b: -b.area)
             out.blobs[obj.name] = blobs
         return out
+
+    def _cut_by_border(self, blob: Blob, width: int, height: int) -> bool:
+        b = self.config.border_margin_px
+        if b < 0:
+            return False
+        u0, v0, w, h = blob.bbox
+        return u0 <= b or v0 <= b or u0 + w >= width - b or v0 + h >= height - b
 
     def _refine(
         self, image_bgr: NDArray[np.uint8], obj: ObjectColour, contour: NDArray[np.int32],

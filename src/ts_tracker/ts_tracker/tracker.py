@@ -157,7 +157,14 @@ class StereoTracker:
             if not bl or not br:
                 side = 'both views' if not bl and not br else ('left' if not bl else 'right')
                 matched = views_left.matched_px[obj.name] + views_right.matched_px[obj.name]
-                reason = 'colour matches nothing' if matched == 0 else 'no blob of valid size'
+                cut = (views_left.cut_by_border.get(obj.name, 0)
+                       + views_right.cut_by_border.get(obj.name, 0))
+                if matched == 0:
+                    reason = 'colour matches nothing'
+                elif cut:
+                    reason = 'blob cut by the image border'
+                else:
+                    reason = 'no blob of valid size'
                 missing[obj.name] = f'{reason} in {side}'
                 continue
             measurement = self._matcher.match(

@@ -74,7 +74,7 @@ class TrackerNode(Node):
                 descriptor = ParameterDescriptor(description=describe(full))
                 if default is None:
                     default = {'hsv_ranges': [0, 0, 0, 0, 0, 0], 'min_area_px': 40.0,
-                               'max_area_px': 80000.0, 'min_elongation': 1.4,
+                               'max_area_px': 80000.0, 'min_elongation': 2.0,
                                'rgba': [0.5, 0.5, 0.5, 1.0]}[key]
                 flat[full] = self.declare_parameter(full, default, descriptor).value
         self.config = pipeline_config_from_parameters(flat)
