@@ -80,3 +80,17 @@ def test_null_space_keeps_the_hand_out_of_the_trunk(model):
     assert b.clearance < 0.0
     assert a.clearance > b.clearance + 0.01
     assert a.residuals[mm.labels.index('RFIN')] < 0.01  # the hand still reaches its marker
+
+
+def test_calibration_recovers_subject_marker_offsets(model):
+    truth = MarkerIK(model, load_marker_map())
+    rng = np.random.default_rng(4)
+    truth.points.offsets += rng.normal(0, 0.02, truth.points.offsets.shape)  # the subject
+    frames = np.array([truth.marker_positions(_target_posture(
+        model, r_elbow_flexion=0.3 + 0.01 * k, l_shoulder_abduction=0.2)) for k in range(20)])
+    ik = MarkerIK(model, load_marker_map())
+    before = ik.solve(frames[0]).residual_rms
+    ik.calibrate(frames)
+    after = ik.solve(frames[0]).residual_rms
+    assert before > 0.01
+    assert after < 0.3 * before

@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 from scipy.linalg.lapack import dposv as _dposv
 
 from .errors import MarkerMapError
-from .kinematics import CapsuleModel, PointSet
+from .kinematics import CapsuleModel, PointSet, point_jacobians
 from .markers import MarkerMap
 from .model import HumanModel
 
@@ -101,6 +101,34 @@ class MarkerIK:
         """Forget the warm start (the next frame is solved from the rest posture)."""
         self.q = None
 
+    def calibrate(self, frames: NDArray[np.float64], rounds: int = 3) -> NDArray[np.float64]:
+        """Fit the marker offsets to a subject (static or slow frames, (F, M, 3), NaN = missing).
+
+        Alternates IK over the frames with setting each marker's offset to its mean position in
+        its segment frame; segment lengths stay as scaled. Returns the per-marker offset change
+        (M,) in metres; markers never seen keep their map offsets. The warm start is reset.
+        """
+        frames = np.asarray(frames, dtype=float)
+        start = self.points.offsets.copy()
+        for _ in range(rounds):
+            self.reset()
+            total = np.zeros_like(self.points.offsets)
+            count = np.zeros(len(self.points))
+            for targets in frames:
+                result = self.solve(targets)
+                if result.held:
+                    continue
+                pin.forwardKinematics(self.model.model, self.data, result.q)
+                seen = np.isfinite(targets).all(axis=1)
+                for k in np.flatnonzero(seen):
+                    frame = self.data.oMi[self.points.joint_ids[k]]
+                    total[k] += frame.rotation.T @ (targets[k] - frame.translation)
+                    count[k] += 1
+            seen = count > 0
+            self.points.offsets[seen] = total[seen] / count[seen, None]
+        self.reset()
+        return np.linalg.norm(self.points.offsets - start, axis=1)
+
     def marker_positions(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         """(M, 3) world positions of the map's markers on the model at q."""
         pin.forwardKinematics(self.model.model, self.data, q)
@@ -177,14 +205,19 @@ class MarkerIK:
         z_collision = np.zeros(model.nv)
         err = np.zeros_like(targets)
         done = 0
+        masks = self.points.masks[:, active]
+        has_rel = bool(rel.any())
         for done in range(1, iterations + 1):
             pin.computeJointJacobians(model, data, q)
             p = self.points.positions(data)
-            J = self.points.jacobians(data, p)[:, :, active]
+            J = point_jacobians(data.J[:, active], p, masks)
             err = targets - p
-            e_rel, J_rel = err.copy(), J.copy()
-            e_rel[rel] -= err[self.reference[rel]]
-            J_rel[rel] -= J[self.reference[rel]]
+            if has_rel:
+                e_rel, J_rel = err.copy(), J.copy()
+                e_rel[rel] -= err[self.reference[rel]]
+                J_rel[rel] -= J[self.reference[rel]]
+            else:
+                e_rel, J_rel = err, J
             Jm = J_rel[valid].reshape(-1, len(active))
             em = e_rel[valid].reshape(-1)
             if done % 10 == 1:  # capsule test at the warm start (and every 10 steps)

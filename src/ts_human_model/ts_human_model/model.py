@@ -88,7 +88,7 @@ _ARM_DOFS = {
            ('sc_rotation', Y, -10, 40, 0)],
     'shoulder': [('shoulder_flexion', NY, -60, 170, 0), ('shoulder_abduction', X, -30, 160, 5),
                  ('shoulder_rotation', NZ, -90, 70, 0)],
-    'elbow': [('elbow_flexion', NY, 0, 145, 10)],
+    'elbow': [('elbow_flexion', NY, -10, 145, 10)],
     'forearm': [('forearm_pronation', NZ, -85, 75, 0)],
     'wrist': [('wrist_flexion', NX, -70, 80, 0), ('wrist_deviation', NY, -20, 30, 0)],
 }
