@@ -1,0 +1,145 @@
+"""Benchmark of the ts_tracker core and node (measures and prints; never asserts a time).
+
+    .venv/bin/python bench/bench_tracker.py [--pairs 300] [--node BAG --rate 2.0]
+
+1. Core: median and 95th percentile time of ``StereoTracker.process`` on one 640x480 stereo
+   pair with 4 objects (red box, green cylinder, blue bottle, yellow box) rendered by ts_sim's
+   renderer (room clutter, shading, noise) and passed through JPEG quality 80 as in the bundled
+   bags; one core (OpenCV single-threaded). Also the JPEG decode time of the pair.
+2. ``--node BAG``: replays BAG with ``bag_play --rate RATE`` into a running ``tracker`` node
+   (private ROS domain, loopback) and counts the ``/tracker/objects`` messages against the
+   stereo pairs played (a 15 Hz bag at rate 2.0 is a 30 Hz stream).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault('OMP_NUM_THREADS', '1')  # before numpy and OpenCV load
+
+import cv2
+import numpy as np
+
+from ts_tracker.camera_model import StereoRig
+from ts_tracker.head_kinematics import DEFAULT_GEOMETRY, camera_poses, look_at
+from ts_tracker.tracker import StereoTracker
+
+
+def render_four_objects(seed: int = 3) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    from ts_sim.render import COLOURS_BGR, Renderer, SceneObject, default_room, object_faces
+
+    rig = StereoRig.default()
+    rng = np.random.default_rng(seed)
+    room = default_room(rng, 0.75)
+    placements = {
+        'red': ('box', (0.06, 0.06, 0.07), (0.05, -0.2, 0.785)),
+        'green': ('cylinder', (0.065, 0.065, 0.07), (0.15, 0.05, 0.785)),
+        'blue': ('bottle', (0.065, 0.065, 0.2), (-0.05, 0.2, 0.85)),
+        'yellow': ('box', (0.06, 0.06, 0.06), (0.25, -0.05, 0.78)),
+    }
+    objects = [
+        SceneObject(name, tuple(object_faces(shape, size)), COLOURS_BGR[name], np.eye(3),
+                    np.array(position))
+        for name, (shape, size, position) in placements.items()
+    ]
+    pan, tilt = look_at(np.array([0.1, 0.0, 0.78]), DEFAULT_GEOMETRY)
+    poses = camera_poses(pan, tilt, DEFAULT_GEOMETRY)
+    views = []
+    for camera, frame, s in ((rig.left, 'camera_left', 1), (rig.right, 'camera_right', 2)):
+        renderer = Renderer(camera, room, seed=seed + s)
+        image = renderer.render(objects, poses[frame], rng).image
+        _, jpeg = cv2.imencode('.jpg', image, [cv2.IMWRITE_JPEG_QUALITY, 80])
+        views.append(jpeg)
+    truth = {name: np.array(p[2]) for name, p in placements.items()}
+    return views[0], views[1], {'pan': pan, 'tilt': tilt, **truth}
+
+
+def bench_core(pairs: int) -> None:
+    cv2.setNumThreads(1)
+    jpeg_left, jpeg_right, info = render_four_objects()
+    decode = []
+    for _ in range(50):
+        t = time.perf_counter()
+        left = cv2.imdecode(jpeg_left, cv2.IMREAD_COLOR)
+        right = cv2.imdecode(jpeg_right, cv2.IMREAD_COLOR)
+        decode.append(time.perf_counter() - t)
+    tracker = StereoTracker(StereoRig.default())
+    times = []
+    for _ in range(pairs):
+        t = time.perf_counter()
+        result = tracker.process(0.0, left, right, info['pan'], info['tilt'])
+        times.append(time.perf_counter() - t)
+    times_ms = 1e3 * np.array(times)
+    print(f'core: {pairs} stereo pairs 640x480, 4 objects, 1 thread: median '
+          f'{np.median(times_ms):.2f} ms, p95 {np.percentile(times_ms, 95):.2f} ms '
+          f'({1e3 / np.median(times_ms):.0f} pairs/s); JPEG decode of the pair median '
+          f'{1e3 * np.median(decode):.2f} ms')
+    for name in ('red', 'green', 'blue', 'yellow'):
+        pose = result.objects.get(name)
+        error = (f'{1e3 * np.linalg.norm(pose.position - info[name]):.1f} mm'
+                 if pose else result.missing.get(name))
+        print(f'  {name}: {error}')
+
+
+def bench_node(bag: Path, rate: float) -> None:
+    import rclpy
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from visualization_msgs.msg import MarkerArray
+
+    from ts_bringup.node_harness import RosGraph, in_process_ros
+    from ts_rosbag import open_bag
+
+    with open_bag(bag) as b:
+        pairs = b.topics['/stereo/left/image_raw/compressed'].count
+        duration = b.duration_s
+    graph = RosGraph(log_dir=Path(tempfile.mkdtemp(prefix='bench_tracker_')))
+    in_process_ros(graph.env)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node('bench_probe', context=ctx)
+    received: list[float] = []
+    node.create_subscription(MarkerArray, '/tracker/objects',
+                             lambda m: received.append(time.monotonic()),
+                             QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
+    executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    executor.add_node(node)
+    try:
+        graph.start('tracker', 'tracker')
+        graph.wait_log('tracker', 'tracker ready', timeout=30)
+        play = graph.start('play', 'bag_play', str(bag), '--rate', str(rate),
+                           '--wait-for-subscribers', '/stereo/left/image_raw/compressed',
+                           '/stereo/right/image_raw/compressed', '/head/joint_states')
+        while play.alive():
+            executor.spin_once(timeout_sec=0.05)
+        deadline = time.monotonic() + 5.0
+        while time.monotonic() < deadline and len(received) < pairs:
+            executor.spin_once(timeout_sec=0.05)
+    finally:
+        graph.stop_all()
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    print(f'node: {bag} played at {rate:g}x ({pairs / duration * rate:.1f} stereo pairs/s): '
+          f'{len(received)} of {pairs} pairs published on /tracker/objects '
+          f'({pairs - len(received)} dropped)')
+    print(play.log().strip().splitlines()[-1] if play.log().strip() else '')
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--pairs', type=int, default=300)
+    parser.add_argument('--node', type=Path, default=None, help='bag to replay into the node')
+    parser.add_argument('--rate', type=float, default=2.0)
+    args = parser.parse_args()
+    bench_core(args.pairs)
+    if args.node:
+        bench_node(args.node, args.rate)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
