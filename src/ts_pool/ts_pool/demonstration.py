@@ -59,9 +59,10 @@ class Segmenter:
 
     Feed :meth:`index`, :meth:`salient` and :meth:`observe` in arrival order; :meth:`index`
     returns the demonstration closed by the change (or None), :meth:`finish` closes the open one.
-    The salient object of a demonstration is the announced salient object that was current in
-    the most observation frames of the demonstration (ties: the one current first); frames with
-    no salient object announced do not vote.
+    The salient object of a demonstration is the one announced as salient when its first frame
+    arrives: the teacher shakes the object before demonstrating (paper V-A), and during the
+    movement the saliency of another object may rise. If none was announced by then, the one
+    current in most frames of the demonstration (ties: the first).
     """
 
     def __init__(self) -> None:
@@ -108,11 +109,13 @@ class Segmenter:
         self._open = None
         if seg is None or not seg.times:
             return None
-        votes = Counter(v for v in seg.salient_per_frame if v is not None)
-        salient = None
-        if votes:
-            best = max(votes.values())
-            salient = next(v for v in seg.salient_per_frame if v is not None and votes[v] == best)
+        salient = seg.salient_per_frame[0]
+        if salient is None:
+            votes = Counter(v for v in seg.salient_per_frame if v is not None)
+            if votes:
+                best = max(votes.values())
+                salient = next(v for v in seg.salient_per_frame
+                               if v is not None and votes[v] == best)
         return frames_to_demonstration(seg.index, seg.times, seg.frames, salient)
 
 

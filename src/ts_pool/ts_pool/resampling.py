@@ -7,7 +7,8 @@ rejects the whole demonstration with :class:`DemonstrationRejected`, whose reaso
 object, the gap length and where it is.
 
 Orientations are carried as the object's principal axis (local z axis of the quaternion, a unit
-vector in world), interpolated component-wise and renormalised.
+vector in world) with a continuous sign (:func:`continuous_axis`), interpolated component-wise and
+renormalised.
 """
 
 from __future__ import annotations
@@ -57,6 +58,21 @@ def principal_axis(quaternions: NDArray[np.float64]) -> NDArray[np.float64]:
     )
 
 
+def continuous_axis(axes: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Principal axes (N, 3) with a consistent sign: the axis is a line, so the first one is made
+    to point upwards (z >= 0) and every next one to the side of its predecessor (dot >= 0). This
+    undoes sign flips of an observer that only sees the object's long axis."""
+    out = np.array(axes, dtype=float, copy=True)
+    if out.size == 0:
+        return out
+    if out[0, 2] < 0:
+        out[0] = -out[0]
+    for k in range(1, len(out)):
+        if float(out[k] @ out[k - 1]) < 0:
+            out[k] = -out[k]
+    return out
+
+
 def _check_gaps(index: int, name: str, t: NDArray[np.float64], tv: NDArray[np.float64],
                 max_gap: float) -> None:
     if tv.size == 0:
@@ -103,7 +119,7 @@ def resample(demo: RawDemonstration, config: ResampleConfig) -> ResampledDemonst
         valid = np.all(np.isfinite(p), axis=1) & np.all(np.isfinite(q), axis=1)
         tv = t[valid]
         _check_gaps(demo.index, name, t, tv, config.max_gap_s)
-        a = principal_axis(q[valid])
+        a = continuous_axis(principal_axis(q[valid]))
         positions[name] = np.stack([np.interp(tq, tv, p[valid, i]) for i in range(3)], axis=1)
         ai = np.stack([np.interp(tq, tv, a[:, i]) for i in range(3)], axis=1)
         norm = np.linalg.norm(ai, axis=1, keepdims=True)
