@@ -185,3 +185,14 @@ def test_messages_round_trip_exactly_and_reject_nan() -> None:
         messages_to_pool(trajectories, description)
     with pytest.raises(PoolMessageError, match='demonstration 1 is missing'):
         messages_to_pool(trajectories[:1], description)
+
+
+def test_axis_sign_flips_are_undone() -> None:
+    from ts_pool.resampling import continuous_axis
+
+    angle = np.linspace(0.0, 1.9, 30)  # tilting past horizontal (109 degrees)
+    axes = np.stack([np.zeros(30), -np.sin(angle), np.cos(angle)], axis=1)
+    observed = axes.copy()
+    observed[[3, 4, 17, 25]] *= -1.0  # an observer that only sees the line
+    observed[0] *= -1.0
+    assert np.allclose(continuous_axis(observed), axes)
