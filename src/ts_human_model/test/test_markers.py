@@ -9,6 +9,7 @@ def test_default_map_is_plug_in_gait_upper_body(model):
     assert m.name == 'plug_in_gait_upper_body'
     for label in ('LFHD', 'RBHD', 'C7', 'CLAV', 'STRN', 'LSHO', 'RELB', 'LWRA', 'RWRB', 'RFIN'):
         assert label in m.labels
+    assert load_marker_map('pyomeca_right_arm', set(model.segment_joint)).labels[0] == 'ASISr'
     rel = load_marker_map('paper_relative')
     assert {d.relative_to for d in rel.markers if d.relative_to} == {'LSHO', 'RSHO'}
 

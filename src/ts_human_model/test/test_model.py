@@ -74,3 +74,10 @@ def test_urdf_export_has_the_same_dynamics(model):
     g2 = pin.computeGeneralizedGravity(urdf, urdf.createData(), q2)
     for i, name in enumerate(model.joint_names):
         assert g2[urdf.joints[urdf.getJointId(name)].idx_v] == pytest.approx(g[6 + i], abs=1e-3)
+
+
+def test_shipped_urdf_is_the_current_export():
+    from pathlib import Path
+
+    shipped = Path(__file__).resolve().parents[1] / 'urdf' / 'human49.urdf'
+    assert shipped.read_text() == body_to_urdf(HumanModel().body)  # regenerate: human_model_urdf

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from .errors import MarkerMapError
 
 DEFAULT_MAP = 'plug_in_gait_upper_body'
-BUNDLED_MAPS = ('plug_in_gait_upper_body', 'paper_relative')
+BUNDLED_MAPS = ('plug_in_gait_upper_body', 'paper_relative', 'pyomeca_right_arm')
 
 
 @dataclass(frozen=True)
