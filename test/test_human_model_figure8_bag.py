@@ -54,3 +54,25 @@ def test_bag_without_markers_is_a_clear_error(tmp_path):
         w.write('/demonstration/index', 1, Int32(data=0))
     with pytest.raises(HumanModelError, match='no /mocap/markers topic'):
         read_mocap_bag(path)
+
+
+def test_kinetic_inputs_from_a_mocap_bag(tmp_path):
+    from ts_human_model.c3d_to_bag import write_recording_bag
+    from ts_human_model.kinetic_criterion import KineticCriterion
+    from ts_human_model.mocap_io import MocapRecording
+    from ts_human_model.offline import kinetic_inputs_from_bag
+    from ts_sim.mocap_teacher import Figure8Config, figure8_demonstration
+
+    demo = figure8_demonstration(Figure8Config(phases=('III',), phase_s=1.5))
+    n = len(demo.times)
+    positions = np.concatenate([demo.positions, demo.positions])
+    rec = MocapRecording(demo.labels, 100.0, positions, 'm', 'test')
+    bag = tmp_path / 'two'
+    write_recording_bag(rec, str(bag), demonstration_spans=[(4, 0, n), (7, n, 2 * n)])
+    inputs = kinetic_inputs_from_bag(bag)
+    assert sorted(inputs.traces) == [4, 7]
+    assert set(inputs.positions[4]) == {'left_hand', 'right_hand'}
+    assert inputs.orientations[7]['left_hand'].shape == (n, 4)
+    kinetic = KineticCriterion(inputs.traces)
+    assert kinetic.arm_score('left') > 0.9  # arm straight forward, held still
+    assert np.isnan(kinetic.arm_score('right'))  # drawing: no opinion
