@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import pytest
@@ -26,7 +27,7 @@ def _bag(path: Path) -> Path:
 
 def _play_into_recorder(ros_graph, tmp_path, play_args, record_topics) -> dict[str, list]:
     out = tmp_path / 'out'
-    rec = ros_graph.start('rec', 'bag_record', '-o', str(out), '--topics', *record_topics)
+    ros_graph.start('rec', 'bag_record', '-o', str(out), '--topics', *record_topics)
     ros_graph.wait_log('rec', 'recording to', timeout=20)
     result = ros_graph.run('bag_play', str(_bag(tmp_path / 'src')), *play_args,
                            '--wait-for-subscribers', record_topics[0], timeout=60)
@@ -80,8 +81,8 @@ def test_clock_follows_bag_time(ros_graph, tmp_path):
     got = _play_into_recorder(ros_graph, tmp_path, ['--clock', '50'], ['/numbers', '/clock'])
     clock = [m.clock.sec * 10**9 + m.clock.nanosec for _, m in got['/clock']]
     assert len(clock) >= 50
-    assert all(b >= a for a, b in zip(clock, clock[1:], strict=False))
-    assert T0 <= clock[0] and clock[-1] <= T0 + 100 * STEP + 50_000_000
+    assert all(b >= a for a, b in itertools.pairwise(clock))
+    assert clock[0] >= T0 and clock[-1] <= T0 + 100 * STEP + 50_000_000
 
 
 def test_sqlite3_bags_play_too(ros_graph, tmp_path):
