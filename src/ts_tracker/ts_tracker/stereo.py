@@ -74,14 +74,13 @@ def rectify_points(camera: PinholeCamera, uv_raw: Array) -> Array:
 
 @dataclass(frozen=True)
 class RectifiedBlob:
-    """A blob with its centroid (2,), unit principal direction (2,), two ends (2, 2) and the
-    middle of its extent along the axis (2,) in the rectified image."""
+    """A blob with its centroid (2,), unit principal direction (2,) and two ends (2, 2) in the
+    rectified image."""
 
     blob: Blob
     centroid: Array
     direction: Array
     ends: Array
-    centre: Array
 
 
 def rectify_blobs(camera: PinholeCamera, blobs: list[Blob]) -> list[RectifiedBlob]:
@@ -92,14 +91,12 @@ def rectify_blobs(camera: PinholeCamera, blobs: list[Blob]) -> list[RectifiedBlo
     for b in blobs:
         step = max(b.major_std, 1.0)
         raw.extend([b.centroid, b.centroid + step * b.axis,
-                    b.centroid + b.extent[0] * b.axis, b.centroid + b.extent[1] * b.axis,
-                    b.centroid + 0.5 * (b.extent[0] + b.extent[1]) * b.axis])
-    rect = rectify_points(camera, np.array(raw)).reshape(len(blobs), 5, 2)
+                    b.centroid + b.extent[0] * b.axis, b.centroid + b.extent[1] * b.axis])
+    rect = rectify_points(camera, np.array(raw)).reshape(len(blobs), 4, 2)
     out = []
     for b, r in zip(blobs, rect, strict=True):
         d = r[1] - r[0]
-        out.append(RectifiedBlob(b, r[0], d / max(float(np.linalg.norm(d)), 1e-12), r[2:4],
-                                 r[4]))
+        out.append(RectifiedBlob(b, r[0], d / max(float(np.linalg.norm(d)), 1e-12), r[2:4]))
     return out
 
 
@@ -149,12 +146,9 @@ class StereoMatcher:
         _, i, j, dv, disparity = best
         elongated = (left[i].blob.elongation >= min_elongation
                      and right[j].blob.elongation >= min_elongation)
-        if elongated:
-            # centre of an elongated object: middle of its extent along the axis (the centroid
-            # of a bottle's silhouette sits below its middle), centroid across the axis
-            position = self.rig.points_from_rectified(left[i].centre, right[j].centre)[0]
-        else:
-            position = self.rig.points_from_rectified(left[i].centroid, right[j].centroid)[0]
+        # the reference point of an object is its silhouette centroid (for a bottle that is
+        # below the middle of its height; ts_sim's ground truth uses the same point)
+        position = self.rig.points_from_rectified(left[i].centroid, right[j].centroid)[0]
         axis = self._axis(left[i], right[j]) if elongated else None
         return StereoMeasurement(position, axis, dv, disparity)
 
