@@ -106,3 +106,15 @@ def test_attractor_dynamics_are_linear() -> None:
         assert np.allclose(X[:, d], direct, atol=1e-10)
     # a constant attractor at x0 keeps the path at rest
     assert np.allclose(dyn.path(x0, np.tile(x0, (8, 1))), x0, atol=1e-12)
+
+
+def test_robot_config_from_parameter_strings() -> None:
+    from ts_reproduction.robot import robot_config
+
+    icub = os.path.join(example_robot_data_dir(), 'icub_description/robots/icub.urdf')
+    joints = [f'{s}_{j}' for s in ('l', 'r') for j in ('shoulder_pitch', 'shoulder_roll',
+                                                       'shoulder_yaw', 'elbow')]
+    r = load_robot(robot_config(icub, joints, ['left=l_hand', 'right=r_hand']))
+    assert r.hand_names == ['left', 'right'] and r.n_active == 8
+    with pytest.raises(RobotModelError, match='name=frame'):
+        robot_config(icub, joints, ['l_hand'])

@@ -12,7 +12,7 @@ import sys
 from collections.abc import Sequence
 
 from ts_reproduction.errors import ReproductionError
-from ts_reproduction.robot import RobotConfig
+from ts_reproduction.robot import robot_config
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -26,6 +26,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument('--urdf', default='', help='robot URDF (default: TALOS from '
                    'example-robot-data); its joints and hand frames must match the defaults '
                    'of RobotConfig')
+    p.add_argument('--active-joints', nargs='*', default=[], metavar='JOINT',
+                   help='joints the whole-body controller moves (for another URDF)')
+    p.add_argument('--hands', nargs='*', default=[], metavar='NAME=FRAME',
+                   help='hand frames, e.g. left=l_hand right=r_hand (for another URDF)')
     p.add_argument('--json', action='store_true', help='print one JSON object')
     p.add_argument('--verbose', action='store_true', help='progress on stderr')
     return p
@@ -51,8 +55,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(msg, file=sys.stderr)
 
     try:
-        study = reproduce_from_bags(args.bags, args.placements, args.seed,
-                                    RobotConfig(urdf=args.urdf), progress=progress)
+        config = robot_config(args.urdf, args.active_joints, args.hands)
+        study = reproduce_from_bags(args.bags, args.placements, args.seed, config,
+                                    progress=progress)
     except (ReproductionError, BagError, SelectorError) as err:
         return _fail(str(err))
     report = study.to_json()

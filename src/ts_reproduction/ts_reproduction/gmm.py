@@ -22,6 +22,7 @@ from ts_reproduction.errors import InputError, InsufficientDataError, SingularCo
 
 DEFAULT_REG_COVAR = 1e-6
 DEFAULT_K_MAX = 15
+DEFAULT_N_INIT = 1
 
 
 @dataclass(frozen=True)
@@ -80,13 +81,13 @@ def _scaling(X: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.fl
 
 
 def _fit_scaled(Z: NDArray[np.float64], n_components: int, reg_covar: float, seed: int,
-                max_iter: int = 100) -> GaussianMixture:
+                max_iter: int = 100, n_init: int = 1) -> GaussianMixture:
     # small matrices: one BLAS/OpenMP thread is faster and immune to oversubscription
     with warnings.catch_warnings(), threadpool_limits(limits=1):
         warnings.simplefilter('ignore', ConvergenceWarning)
         gm = GaussianMixture(n_components=n_components, covariance_type='full',
                              reg_covar=reg_covar, init_params='kmeans', random_state=seed,
-                             max_iter=max_iter)
+                             max_iter=max_iter, n_init=n_init)
         try:
             gm.fit(Z)
         except ValueError as err:
@@ -108,7 +109,7 @@ def _unscale(gm: GaussianMixture, offset: NDArray[np.float64], scale: NDArray[np
 
 
 def fit_gmm(data: NDArray[np.float64], n_components: int, reg_covar: float = DEFAULT_REG_COVAR,
-            seed: int = 0) -> GaussianMixtureModel:
+            seed: int = 0, n_init: int = DEFAULT_N_INIT) -> GaussianMixtureModel:
     """Fit a full-covariance GMM by EM with k-means initialisation.
 
     data: (N, D) samples (for a time-indexed model column 0 is time). The data are standardised
@@ -124,7 +125,8 @@ def fit_gmm(data: NDArray[np.float64], n_components: int, reg_covar: float = DEF
             'use fewer components or more demonstrations')
     offset, scale = _scaling(X)
     Z = (X - offset) / scale
-    return _unscale(_fit_scaled(Z, n_components, reg_covar, seed), offset, scale, Z)
+    return _unscale(_fit_scaled(Z, n_components, reg_covar, seed, n_init=n_init), offset,
+                    scale, Z)
 
 
 def _k_range(n_samples: int, k_max: int) -> int:
@@ -135,7 +137,7 @@ def _k_range(n_samples: int, k_max: int) -> int:
 
 def select_order_exhaustive(data: NDArray[np.float64], k_max: int = DEFAULT_K_MAX,
                             reg_covar: float = DEFAULT_REG_COVAR,
-                            seed: int = 0) -> ModelOrderResult:
+                            seed: int = 0, n_init: int = DEFAULT_N_INIT) -> ModelOrderResult:
     """Reference: fit every K = 1..k_max on the full data and keep the minimum BIC."""
     started = time.perf_counter()
     X = _check_data(data)
@@ -145,7 +147,7 @@ def select_order_exhaustive(data: NDArray[np.float64], k_max: int = DEFAULT_K_MA
     bic: dict[int, float] = {}
     best: GaussianMixtureModel | None = None
     for k in range(1, k_top + 1):
-        model = _unscale(_fit_scaled(Z, k, reg_covar, seed), offset, scale, Z)
+        model = _unscale(_fit_scaled(Z, k, reg_covar, seed, n_init=n_init), offset, scale, Z)
         bic[k] = model.bic
         if best is None or model.bic < best.bic:
             best = model
@@ -155,8 +157,8 @@ def select_order_exhaustive(data: NDArray[np.float64], k_max: int = DEFAULT_K_MA
 
 def select_order_fast(data: NDArray[np.float64], k_max: int = DEFAULT_K_MAX,
                       reg_covar: float = DEFAULT_REG_COVAR, seed: int = 0,
-                      decimation: int = 8, window: int = 1,
-                      proxy_iter: int = 30) -> ModelOrderResult:
+                      decimation: int = 2, window: int = 1,
+                      proxy_iter: int = 10, n_init: int = DEFAULT_N_INIT) -> ModelOrderResult:
     """Fast BIC heuristic for the number of components.
 
     1. Proxy sweep: for K = 1..k_max fit EM (at most ``proxy_iter`` iterations) on every
@@ -182,13 +184,13 @@ def select_order_fast(data: NDArray[np.float64], k_max: int = DEFAULT_K_MAX,
     if window < 0:
         k_best = min(proxy, key=proxy.__getitem__)
         return ModelOrderResult(k_best, proxy, time.perf_counter() - started,
-                                fit_gmm(data, k_best, reg_covar, seed))
+                                fit_gmm(data, k_best, reg_covar, seed, n_init))
     k_proxy = min(proxy, key=proxy.__getitem__)
     candidates = range(max(1, k_proxy - window), min(k_top, k_proxy + window) + 1)
     bic: dict[int, float] = {}
     best: GaussianMixtureModel | None = None
     for k in candidates:
-        model = _unscale(_fit_scaled(Z, k, reg_covar, seed), offset, scale, Z)
+        model = _unscale(_fit_scaled(Z, k, reg_covar, seed, n_init=n_init), offset, scale, Z)
         bic[k] = model.bic
         if best is None or model.bic < best.bic:
             best = model

@@ -36,7 +36,7 @@ from ts_reproduction.offline import (
     selection_from_topics,
 )
 from ts_reproduction.optimisation import OptimisationConfig
-from ts_reproduction.robot import RobotConfig
+from ts_reproduction.robot import robot_config
 
 
 def latched(depth: int) -> QoSProfile:
@@ -68,6 +68,10 @@ class ReproductionNode(Node):
         self.base_position = [float(v) for v in param(
             'base_position', [0.0, 0.0, 0.0], 'robot root position in world (m)')]
         self.base_yaw = float(param('base_yaw', 0.0, 'robot root yaw in world (rad)'))
+        self.active_joints = [str(v) for v in param(
+            'active_joints', [''], 'joints the controller moves; [""] = TALOS defaults') if v]
+        self.hands = [str(v) for v in param(
+            'hands', [''], 'hand frames as name=frame; [""] = TALOS grippers') if v]
         self.replan_period = float(param('replan_period_s', 1.0,
                                          'how often to check for a new plan (s)'))
         self.replan_threshold = float(param('replan_threshold_m', 0.01,
@@ -177,8 +181,9 @@ class ReproductionNode(Node):
         if self.robot is None and not self.robot_failed:
             try:
                 self.robot = prepare_robot(
-                    RobotConfig(urdf=self.urdf, base_position=tuple(self.base_position),
-                                base_yaw=self.base_yaw), ref.scene, self.auto_place)
+                    robot_config(self.urdf, self.active_joints, self.hands,
+                                 base_position=tuple(self.base_position),
+                                 base_yaw=self.base_yaw), ref.scene, self.auto_place)
             except ReproductionError as err:
                 self.robot_failed = True
                 self.get_logger().error(f'robot model: {err}')

@@ -221,3 +221,31 @@ def place_robot(robot: RobotModel, hand: int, world_point: NDArray[np.float64]) 
     robot.base_translation = np.zeros(3)
     pos, _ = robot.kinematics(robot.home_active(), jacobians=False)
     robot.base_translation = np.asarray(world_point, dtype=float) - pos[hand]
+
+
+def robot_config(urdf: str = '', active_joints: list[str] | tuple[str, ...] = (),
+                 hands: list[str] | tuple[str, ...] = (), **kwargs: object) -> RobotConfig:
+    """RobotConfig from parameter strings: ``hands`` as ``name=frame`` (``left=l_hand``).
+
+    With a URDF of another robot give its ``active_joints`` and ``hands``; the TALOS body
+    capsules and home posture are then dropped (hands still avoid objects and each other), and
+    each hand's arm is taken to be the joints whose names share the hand name's first letter
+    prefix (``l_``/``left``), which only matters for the capsule exclusion.
+    """
+    cfg: dict[str, object] = dict(kwargs)
+    if urdf:
+        cfg['urdf'] = urdf
+    if active_joints:
+        cfg['active_joints'] = tuple(active_joints)
+        cfg['home'] = ()
+        cfg['capsules'] = ()
+    if hands:
+        pairs = []
+        for h in hands:
+            name, sep, frame = h.partition('=')
+            if not sep or not name or not frame:
+                raise RobotModelError(f'hand {h!r} must be written name=frame, e.g. left=l_hand')
+            pairs.append((name.strip(), frame.strip()))
+        cfg['hands'] = tuple(pairs)
+        cfg['hand_arm_prefix'] = tuple((n, n) for n, _ in pairs)
+    return RobotConfig(**cfg)  # type: ignore[arg-type]
