@@ -86,3 +86,12 @@ def test_node_costs_match_offline_and_survive_bad_input(ros_graph, demo):
     assert np.allclose(joints[-1].position, expected.ik.q[7:], atol=1e-6)
     assert seconds_from_stamp(joints[-1].header.stamp) == pytest.approx(t)
     assert ros_graph.stop('human_model') == 0
+
+
+def test_bad_parameters_are_one_line_and_exit_2(ros_graph):
+    result = ros_graph.run('human_model', '--ros-args', '-p', 'height_m:=180.0', timeout=60)
+    assert result.returncode == 2
+    assert 'height' in result.stderr and 'Traceback' not in result.stderr
+    result = ros_graph.run('human_model', '--ros-args', '-p', 'marker_map:=/no/such.yaml',
+                           timeout=60)
+    assert result.returncode == 2 and 'marker map' in result.stderr

@@ -70,3 +70,13 @@ def test_combined_cost_and_importance_threshold(model):
     assert c['left'].combined > 0.25 > c['right'].combined
     moving = costs.arm_costs(tiring, static={'left': False, 'right': False})
     assert not moving['left'].important  # only a still arm is judged by its posture
+
+
+@pytest.mark.parametrize('kwargs', [{'effort_weight': -1.0}, {'important_threshold': 0.0},
+                                    {'static_speed': -0.1},
+                                    {'effort_weight': 0.0, 'discomfort_weight': 0.0}])
+def test_bad_cost_settings(kwargs):
+    from ts_human_model.errors import ModelError
+
+    with pytest.raises(ModelError):
+        CostSettings(**kwargs)

@@ -94,3 +94,11 @@ def test_calibration_recovers_subject_marker_offsets(model):
     after = ik.solve(frames[0]).residual_rms
     assert before > 0.01
     assert after < 0.3 * before
+
+
+@pytest.mark.parametrize('kwargs', [{'iterations': 0}, {'damping': 0.0}, {'min_markers': 0}])
+def test_bad_ik_settings(kwargs):
+    from ts_human_model.errors import ModelError
+
+    with pytest.raises(ModelError):
+        IKSettings(**kwargs)

@@ -18,6 +18,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
+from .errors import ModelError
 from .kinematics import PointSet
 from .model import SIDES, HumanModel
 
@@ -30,6 +31,15 @@ class CostSettings:
     discomfort_weight: float = 0.5
     important_threshold: float = 0.25  # combined cost above which a still arm is important
     static_speed: float = 0.05  # m/s hand speed below which an arm counts as held still
+
+    def __post_init__(self) -> None:
+        if self.effort_weight < 0 or self.discomfort_weight < 0 or not (
+                self.effort_weight + self.discomfort_weight) > 0:
+            raise ModelError(f'cost weights must be >= 0 and not both 0, got '
+                             f'{self.effort_weight} and {self.discomfort_weight}')
+        if not self.important_threshold > 0 or not self.static_speed > 0:
+            raise ModelError(f'important_threshold ({self.important_threshold}) and static_speed '
+                             f'({self.static_speed}) must be > 0')
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,8 @@ and is flagged (costs status level WARN).
 
 from __future__ import annotations
 
+import sys
+
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import ParameterDescriptor
@@ -100,6 +102,9 @@ def main(args: list[str] | None = None) -> None:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except HumanModelError as err:  # bad parameters (height, mass, marker map)
+        sys.stderr.write(f'human_model: {err}\n')
+        raise SystemExit(2) from None
     finally:
         if node is not None:
             node.destroy_node()

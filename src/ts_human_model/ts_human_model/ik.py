@@ -21,7 +21,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 from scipy.linalg.lapack import dposv as _dposv
 
-from .errors import MarkerMapError
+from .errors import MarkerMapError, ModelError
 from .kinematics import CapsuleModel, PointSet, point_jacobians
 from .markers import MarkerMap
 from .model import HumanModel
@@ -42,6 +42,14 @@ class IKSettings:
     collision_margin: float = 0.01  # m of clearance kept between capsules
     min_markers: int = 4  # fewer visible markers: hold the last solution
     max_step: float = 0.3  # largest |dq| per step (rad, m): a safety bound
+
+    def __post_init__(self) -> None:
+        if self.iterations < 1 or self.initial_iterations < 1:
+            raise ModelError(f'IK iterations must be >= 1, got {self.iterations} and '
+                             f'{self.initial_iterations}')
+        if not self.damping > 0 or not self.max_step > 0 or self.min_markers < 1:
+            raise ModelError(f'IK damping ({self.damping}) and max_step ({self.max_step}) must be '
+                             f'> 0 and min_markers ({self.min_markers}) >= 1')
 
 
 @dataclass
@@ -90,10 +98,7 @@ class MarkerIK:
         self.weights = np.array([m.weight for m in marker_map.markers])
         self.capsules = CapsuleModel(model)
         self.q: NDArray[np.float64] | None = None
-        na = len(model.joint_names)
         self._range = model.upper - model.lower
-        self._eye = np.eye(model.nv)
-        self._na = na
         # DOFs that move at least one marker; the others (legs without markers) stay put
         self._active = np.flatnonzero(self.points.masks.any(axis=0))
 

@@ -7,6 +7,7 @@ the arm is held still (hand speed below a threshold) and whether its posture is 
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -138,7 +139,7 @@ class HumanModelPipeline:
 
 def collect(results: list[FrameResult]) -> SequenceResult:
     """Stack frame results into arrays."""
-    def per_arm(fn: object) -> dict[str, NDArray]:
+    def per_arm(fn: Callable[[ArmCosts], float | bool]) -> dict[str, NDArray]:
         return {side: np.array([fn(r.costs[side]) for r in results]) for side in SIDES}
 
     return SequenceResult(
