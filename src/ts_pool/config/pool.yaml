@@ -1,7 +1,7 @@
 pool:
   ros__parameters:
     dt: 0.05
-    max_gap_s: 0.5
+    max_gap_s: 1.0
     min_duration_s: 0.2
     objects: ['']
     role_spaces: true

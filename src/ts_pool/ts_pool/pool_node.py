@@ -47,7 +47,7 @@ class PoolNode(Node):
                 name, default, ParameterDescriptor(description=text)).value
 
         dt = float(param('dt', 0.05, 'uniform grid step of the pool (s)'))
-        max_gap = float(param('max_gap_s', 0.5,
+        max_gap = float(param('max_gap_s', 1.0,
                               'longest tracking gap that is interpolated (s); longer rejects'))
         min_dur = float(param('min_duration_s', 0.2, 'shortest demonstration kept (s)'))
         objects = [o for o in param('objects', [''], 'objects to use (empty: all seen)') if o]

@@ -27,7 +27,7 @@ class ResampleConfig:
     """``dt`` grid step (s); ``max_gap_s`` longest interpolated gap (s); ``min_duration_s``."""
 
     dt: float = 0.05
-    max_gap_s: float = 0.5
+    max_gap_s: float = 1.0
     min_duration_s: float = 0.2
 
     def __post_init__(self) -> None:

@@ -28,7 +28,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--json', action='store_true', help='print the JSON result')
     p.add_argument('--plot', metavar='FILE.png', help='write a Fig. 3-style comparison')
     p.add_argument('--dt', type=float, default=0.05, help='pool grid step (s)')
-    p.add_argument('--max-gap', type=float, default=0.5, help='longest interpolated gap (s)')
+    p.add_argument('--max-gap', type=float, default=1.0, help='longest interpolated gap (s)')
     p.add_argument('--min-score', type=float, default=0.6, help='lowest selectable score')
     p.add_argument('--relative-threshold', type=float, default=0.6,
                    help='lowest selectable score as a fraction of the best')
