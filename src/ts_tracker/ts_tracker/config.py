@@ -32,6 +32,7 @@ _DESCRIPTIONS = {
     'segmentation.max_candidates': 'blobs kept per object and view',
     'segmentation.edge_ramp': 'half width of the soft S/V edge ramp (0 = binary mask)',
     'segmentation.border_margin_px': 'drop blobs this close to the image border (-1 = keep)',
+    'segmentation.fill_holes': 'fill holes of each fine mask (solid silhouettes)',
     'stereo.epipolar_tolerance_px': 'largest row difference of matched rectified centroids (px)',
     'stereo.epipolar_fraction': 'extra row tolerance as a fraction of the blob minor extent',
     'stereo.min_depth_m': 'nearest accepted depth (m)',

@@ -63,7 +63,8 @@ class SegmentationConfig:
     (full-resolution pixels), the number of candidate blobs kept per object and the half width of
     the saturation/value ramp of the soft full-resolution membership (0 = binary mask). Blobs
     reaching within ``border_margin_px`` of the image border are cut off and dropped (their
-    centroid would be biased); -1 keeps them."""
+    centroid would be biased); -1 keeps them. ``fill_holes`` makes each fine mask solid (dark
+    inner walls of a container or shaded faces are part of the silhouette)."""
 
     downscale: int = 2
     morphology_kernel: int = 3
@@ -71,6 +72,7 @@ class SegmentationConfig:
     max_candidates: int = 3
     edge_ramp: float = 0.0
     border_margin_px: int = 1
+    fill_holes: bool = True
 
     def __post_init__(self) -> None:
         if self.downscale not in (1, 2, 4):
@@ -259,4 +261,8 @@ class ViewSegmenter:
             weights = soft_membership(hsv, obj.hsv_ranges, ramp)
             weights[support == 0] = 0.0
             return blob_from_mask(weights, (u0, v0))
-        return blob_from_mask(cv2.bitwise_and(threshold(hsv, obj.hsv_ranges), support), (u0, v0))
+        fine = cv2.bitwise_and(threshold(hsv, obj.hsv_ranges), support)
+        if self.config.fill_holes:
+            outlines, _ = cv2.findContours(fine, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+            cv2.drawContours(fine, outlines, -1, 255, thickness=cv2.FILLED)
+        return blob_from_mask(fine, (u0, v0))
