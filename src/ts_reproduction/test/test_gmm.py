@@ -21,12 +21,15 @@ def _clusters(rng: np.random.Generator, centres: list[list[float]], n: int = 150
 
 
 def test_core_modules_do_not_import_rclpy() -> None:
-    import ts_reproduction.generalisation
-    import ts_reproduction.gmm
-    import ts_reproduction.learning
-    import ts_reproduction.optimisation  # noqa: F401
+    # In a fresh interpreter: other tests of the same pytest run import rclpy themselves.
+    import subprocess
 
-    assert 'rclpy' not in sys.modules or 'ts_reproduction.reproduction_node' in sys.modules
+    code = ('import sys, ts_reproduction.generalisation, ts_reproduction.gmm, '
+            'ts_reproduction.learning, ts_reproduction.optimisation; '
+            'assert "rclpy" not in sys.modules, "a core module imported rclpy"')
+    result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                            check=False)
+    assert result.returncode == 0, result.stderr
 
 
 def test_fit_recovers_separated_components() -> None:
