@@ -12,6 +12,7 @@ scene_sim:
     publish_compressed: true
     jpeg_quality: 75
     noise_sigma: 1.5
+    publish_clock: true
     internal_gaze: false
     initial_pan: 0.0
     initial_tilt: 0.45

@@ -163,3 +163,13 @@ def test_bad_scenarios_raise_one_line_errors(tmp_path) -> None:
         parse_scenario(dict(base, keyframes=[{'t': 0.0}, {'t': 0.7}]))
     with pytest.raises(ScenarioError, match='n_demonstrations'):
         generate_demonstrations(load_scenario('place'), np.random.default_rng(0), 0)
+
+
+def test_orientations_follow_the_tracker_convention() -> None:
+    """Local z = principal axis, minimal rotation from world z (ts_tracker.geometry)."""
+    from ts_tracker.geometry import axis_to_quaternion, quaternion_to_axis
+
+    demo = generate_demonstrations(load_scenario('pour'), np.random.default_rng(0), 1)[0]
+    for q in demo.orientations['green'][::5]:
+        np.testing.assert_allclose(axis_to_quaternion(quaternion_to_axis(q)), q, atol=1e-12)
+    np.testing.assert_allclose(demo.orientations['blue'], [[0, 0, 0, 1]] * len(demo.times))

@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ts_sim.errors import RenderError
+from ts_sim.shapes import BOTTLE_PROFILE, bottom_below_reference
 from ts_tracker.camera_model import PinholeCamera, invert_transform
 
 Array = NDArray[np.float64]
@@ -147,11 +148,11 @@ def basket_faces(size: tuple[float, float, float], wall: float = 0.012) -> list[
         a = np.array([x0, y0, floor])
         b = np.array([x1, y1, floor])
         faces.append(
-            _quad(a, b, np.array([x1, y1, hz]), np.array([x0, y0, hz]), outward=n, shade=0.7)
+            _quad(a, b, np.array([x1, y1, hz]), np.array([x0, y0, hz]), outward=n, shade=0.85)
         )
     faces.append(
         _quad(np.array([-ix, -iy, floor]), np.array([ix, -iy, floor]), np.array([ix, iy, floor]),
-              np.array([-ix, iy, floor]), outward=np.array([0.0, 0.0, 1.0]), shade=0.6)
+              np.array([-ix, iy, floor]), outward=np.array([0.0, 0.0, 1.0]), shade=0.8)
     )
     # Rim: four thin top strips.
     up = np.array([0.0, 0.0, 1.0])
@@ -176,11 +177,8 @@ def object_faces(shape: str, size: tuple[float, float, float]) -> list[Face]:
     if shape == 'basket':
         return basket_faces(size)
     if shape == 'bottle':
-        z0 = -0.5 * h
-        return lathe_faces([
-            (r, z0), (r, z0 + 0.62 * h), (0.75 * r, z0 + 0.72 * h), (0.36 * r, z0 + 0.8 * h),
-            (0.36 * r, z0 + h),
-        ])
+        z0 = -bottom_below_reference('bottle', h)  # the reference point is the centroid
+        return lathe_faces([(f * r, z0 + g * h) for f, g in BOTTLE_PROFILE])
     raise RenderError(f'unknown shape {shape!r} (box, cylinder, basket, bottle)')
 
 
@@ -354,16 +352,18 @@ class Renderer:
                 continue  # the plane is seen edge-on
             warped = cv2.warpPerspective(tex, H, size, flags=cv2.INTER_LINEAR,
                                          borderMode=cv2.BORDER_CONSTANT, borderValue=0)
-            mask = warped[..., 3] > 127  # the alpha channel marks pixels inside the rectangle
+            mask = cv2.extractChannel(warped, 3)  # alpha: 255 inside the rectangle
             corners = np.array([[0, 0, 1], [tw - 1, 0, 1], [0, th - 1, 1], [tw - 1, th - 1, 1]])
             if ((A @ corners.T)[2] <= NEAR).any():
                 # Part of the plane is behind the camera: keep only the rays that meet it in
-                # front, a half-plane of the image.
+                # front, a half-plane of the image: side * (g . (u, v, 1)) > 0.
                 g = K_inv_T @ (R_cw @ plane.normal)
-                side = float(np.dot(plane.origin - eye, plane.normal))
-                facing = (g[0] * self._ideal_u + g[1] * self._ideal_v + g[2]) * side > 0.0
-                mask &= facing
-            np.copyto(ideal, warped[..., :3], where=mask[..., None])
+                g = g * float(np.dot(plane.origin - eye, plane.normal))
+                facing = cv2.addWeighted(self._ideal_u, float(g[0]), self._ideal_v,
+                                         float(g[1]), float(g[2]))
+                _, front = cv2.threshold(facing, 0.0, 255.0, cv2.THRESH_BINARY)
+                mask = cv2.bitwise_and(mask, front.astype(np.uint8))
+            cv2.copyTo(cv2.cvtColor(warped, cv2.COLOR_BGRA2BGR), mask, ideal)
         raw = cv2.remap(ideal, self._map_x, self._map_y, cv2.INTER_LINEAR,
                         borderMode=cv2.BORDER_REPLICATE)
         return raw.astype(np.float32)

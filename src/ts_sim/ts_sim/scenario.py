@@ -26,6 +26,7 @@ import numpy as np
 import yaml
 
 from ts_sim.errors import ScenarioError
+from ts_sim.shapes import bottom_below_reference
 
 SCENARIO_DIR = Path(__file__).resolve().parents[1] / 'scenarios'
 SHAPES = ('box', 'cylinder', 'basket', 'bottle')
@@ -95,8 +96,9 @@ class Scenario:
     path: Path | None = None
 
     def rest_height(self, name: str) -> float:
-        """World z of the centre of ``name`` standing on the table."""
-        return self.table_height + 0.5 * self.objects[name].height
+        """World z of the reference point of ``name`` standing on the table."""
+        spec = self.objects[name]
+        return self.table_height + bottom_below_reference(spec.shape, spec.height)
 
     def other(self, moving: str) -> str:
         """The ``other`` role: the candidate of ``moving`` that does not move."""

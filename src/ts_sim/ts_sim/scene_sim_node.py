@@ -3,7 +3,9 @@
 Publishes the stereo images (raw and JPEG), camera info, head joint states, ``/sim/ground_truth``
 and ``/demonstration/index``; the neck follows ``/head_controller/commands`` within its position
 and velocity limits. Simulated time advances by one joint-state period per timer tick, and the
-timer runs at ``real_time_factor`` times real time; stamps are the start time plus simulated time.
+timer runs at ``real_time_factor`` times real time; stamps are the start time plus simulated time,
+and the same time goes out on ``/clock``, so nodes with ``use_sim_time`` stay consistent when
+rendering cannot keep up with real time.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image, JointState
 from std_msgs.msg import Float64MultiArray, Int32
 from visualization_msgs.msg import MarkerArray
@@ -51,6 +54,7 @@ PARAMETERS: dict[str, tuple[object, str]] = {
     'publish_compressed': (True, 'publish JPEG on /stereo/*/image_raw/compressed'),
     'jpeg_quality': (75, 'JPEG quality of the compressed images, 1-100'),
     'noise_sigma': (1.5, 'standard deviation of the Gaussian sensor noise, grey levels'),
+    'publish_clock': (True, 'publish simulated time on /clock (for nodes with use_sim_time)'),
     'internal_gaze': (False, 'drive the head by the in-sim gaze instead of the commands'),
     'initial_pan': (0.0, 'head pan at start, rad'),
     'initial_tilt': (0.45, 'head tilt at start, rad (positive looks down)'),
@@ -83,6 +87,7 @@ class SceneSimNode(Node):
         self.jpeg_quality = int(p['jpeg_quality'])
         self.internal_gaze = bool(p['internal_gaze'])
         self.loop = bool(p['loop'])
+        self.publish_clock = bool(p['publish_clock'])
         self.world = SimWorld(self.scenario, seed=self.seed, noise_sigma=float(p['noise_sigma']),
                               initial_head=(float(p['initial_pan']), float(p['initial_tilt'])))
         self.gaze = SimGaze(self.world.geometry)
@@ -104,6 +109,7 @@ class SceneSimNode(Node):
         self.pub_joints = self.create_publisher(JointState, '/head/joint_states', SENSOR)
         self.pub_index = self.create_publisher(Int32, '/demonstration/index', LATCHED)
         self.pub_truth = self.create_publisher(MarkerArray, '/sim/ground_truth', RELIABLE_50)
+        self.pub_clock = self.create_publisher(Clock, '/clock', RELIABLE)
         self.create_subscription(Float64MultiArray, '/head_controller/commands',
                                  self._on_command, RELIABLE)
         self.infos = {
@@ -146,6 +152,8 @@ class SceneSimNode(Node):
             self.get_logger().info(f'scenario restarted (run {self.run})')
         state = self.timeline.state_at(self.sim_t)
         stamp = self._stamp()
+        if self.publish_clock:
+            self.pub_clock.publish(Clock(clock=stamp))
         if self.internal_gaze:
             self.world.neck.command(*self.gaze.command(state, self.dt))
         if state.index != self.last_index:

@@ -25,7 +25,6 @@ from scipy.interpolate import PchipInterpolator
 
 from ts_sim.errors import ScenarioError
 from ts_sim.scenario import Keyframe, Scenario
-from ts_tracker.geometry import axis_to_quaternion
 
 Array = NDArray[np.float64]
 UPRIGHT = np.array([0.0, 0.0, 0.0, 1.0])
@@ -254,14 +253,18 @@ def _demonstration(
 
 
 def _quaternions(axis: Array, tilt: Array) -> Array:
-    """(N, 4) quaternions of world z tilted by ``tilt`` (N,) about ``axis``."""
+    """(N, 4) quaternions of world z tilted by ``tilt`` (N,) about ``axis``.
+
+    Vectorised form of ``ts_tracker.geometry.axis_to_quaternion`` (minimal rotation from z).
+    """
     if tilt.size == 0:
         return np.zeros((0, 4))
-    return np.array([axis_to_quaternion(_tilted_z(axis, a)) for a in tilt])
-
-
-def _tilted_z(axis: Array, angle: float) -> Array:
-    """World z rotated by ``angle`` about the unit ``axis`` (Rodrigues)."""
     z = np.array([0.0, 0.0, 1.0])
-    c, s = math.cos(angle), math.sin(angle)
-    return z * c + np.cross(axis, z) * s + axis * np.dot(axis, z) * (1.0 - c)
+    c, s = np.cos(tilt)[:, None], np.sin(tilt)[:, None]
+    a = z * c + np.cross(axis, z) * s + axis * np.dot(axis, z) * (1.0 - c)  # Rodrigues
+    q = np.column_stack([-a[:, 1], a[:, 0], np.zeros(len(a)), 1.0 + a[:, 2]])
+    flipped = q[:, 3] < 1e-9
+    q[flipped] = (1.0, 0.0, 0.0, 0.0)
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
