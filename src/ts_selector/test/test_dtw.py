@@ -49,3 +49,13 @@ def test_trimmed_rms_zero_trim_is_path_normalised_dtw() -> None:
     r = dtw.batch_dtw([(a, b)])[0]
     assert np.isclose(trimmed_rms(r.step_cost, 3, 0.0), r.distance / np.sqrt(len(r.path) * 3))
     assert trimmed_rms(r.step_cost, 3, 0.25) < trimmed_rms(r.step_cost, 3, 0.0)
+
+
+def test_backends_agree() -> None:
+    rng = np.random.default_rng(9)
+    pairs = [(rng.normal(size=(int(rng.integers(10, 40)), 3)),
+              rng.normal(size=(int(rng.integers(10, 40)), 3))) for _ in range(12)]
+    for a, b in zip(dtw.run(pairs, 'numpy'), dtw.run(pairs, 'dtaidistance'), strict=True):
+        assert np.isclose(a.distance, b.distance, rtol=1e-12)
+        assert np.array_equal(a.path, b.path)
+        assert np.allclose(a.step_cost, b.step_cost)

@@ -52,6 +52,7 @@ class VarianceConfig:
     static_threshold_m: float = 0.05
     motion_window: int = 7
     trim_fraction: float = 0.25
+    dtw_backend: str = 'dtaidistance'
     w_max: float = 1.0
     sigma_max_m: float = 0.05
 
@@ -153,7 +154,7 @@ class VarianceCriterion:
         d: dict[str, float] = {}
         for dims, names in by_dim.items():
             batch = [(series[n][j], series[n][k]) for n in names for j, k in keys]
-            results = dtw.batch_dtw(batch)
+            results = dtw.run(batch, cfg.dtw_backend)
             for q, name in enumerate(names):
                 delta = np.zeros((J, J))
                 for p, (j, k) in enumerate(keys):

@@ -9,7 +9,9 @@ steps (1,0), (0,1), (1,1), path from (0,0) to (n-1,m-1)), the definition of dtai
 cumulative cost matrix filled anti-diagonal by anti-diagonal with numpy over (pairs x diagonal
 cells), then every optimal path traced back for all pairs together. It returns the distances,
 the warping paths and the per-step squared distances along them (needed for alignment and for
-the variance criterion's statistic).
+the variance criterion's statistic). It is exact (equal distances and paths, tested) but slower
+than the C core (bench/bench_dtw.py), so :func:`run` defaults to the ``dtaidistance`` backend,
+:func:`reference_dtw`, which returns the same :class:`PairResult` from dtaidistance's C path.
 """
 
 from __future__ import annotations
@@ -107,22 +109,53 @@ def batch_dtw(pairs: Sequence[tuple[Series, Series]]) -> list[PairResult]:
     return out
 
 
-def pairwise(series: Sequence[Series]) -> dict[tuple[int, int], PairResult]:
+def reference_dtw(pairs: Sequence[tuple[Series, Series]]) -> list[PairResult]:
+    """The same results as :func:`batch_dtw` from dtaidistance's C ``warping_path`` (the
+    per-step costs are evaluated along its path)."""
+    out = []
+    for a, b in pairs:
+        a = np.ascontiguousarray(a, dtype=np.double)
+        b = np.ascontiguousarray(b, dtype=np.double)
+        path = np.asarray(dtw_ndim.warping_path(a, b, use_c=True), dtype=np.int64)
+        diff = a[path[:, 0]] - b[path[:, 1]]
+        cost = np.einsum('ld,ld->l', diff, diff)
+        out.append(PairResult(distance=float(np.sqrt(cost.sum())), path=path, step_cost=cost))
+    return out
+
+
+BACKENDS = {'dtaidistance': reference_dtw, 'numpy': batch_dtw}
+
+
+def run(pairs: Sequence[tuple[Series, Series]], backend: str = 'dtaidistance',
+        ) -> list[PairResult]:
+    """DTW of ``pairs`` with ``backend`` ('dtaidistance': the C core, default; 'numpy': this
+    package's batched implementation). Both give the same distances and paths."""
+    try:
+        fn = BACKENDS[backend]
+    except KeyError:
+        raise ValueError(
+            f'unknown DTW backend {backend!r}; use one of {sorted(BACKENDS)}') from None
+    return fn(pairs)
+
+
+def pairwise(series: Sequence[Series], backend: str = 'dtaidistance',
+             ) -> dict[tuple[int, int], PairResult]:
     """DTW of all pairs j < k of ``series`` (each (n_j, D))."""
     keys = [(j, k) for j in range(len(series)) for k in range(j + 1, len(series))]
-    results = batch_dtw([(series[j], series[k]) for j, k in keys])
+    results = run([(series[j], series[k]) for j, k in keys], backend)
     return dict(zip(keys, results, strict=True))
 
 
-def distance_matrix(series: Sequence[Series]) -> NDArray[np.float64]:
+def distance_matrix(series: Sequence[Series], backend: str = 'dtaidistance',
+                    ) -> NDArray[np.float64]:
     """Symmetric (J, J) matrix of DTW distances between all pairs of ``series``."""
     J = len(series)
     out = np.zeros((J, J))
-    for (j, k), r in pairwise(series).items():
+    for (j, k), r in pairwise(series, backend).items():
         out[j, k] = out[k, j] = r.distance
     return out
 
 
-def warping_path(a: Series, b: Series) -> NDArray[np.int64]:
+def warping_path(a: Series, b: Series, backend: str = 'dtaidistance') -> NDArray[np.int64]:
     """Optimal warping path between a and b, (L, 2) index pairs."""
-    return batch_dtw([(a, b)])[0].path
+    return run([(a, b)], backend)[0].path

@@ -158,14 +158,26 @@ def combine(scores: dict[str, float], weights: dict[str, float],
     return num / den if den > 0 and evidence else float('nan')
 
 
+_CONFLICT_CACHE: dict[tuple[int, str, frozenset[str]], bool] = {}
+
+
 def _conflicts(method: str, spaces: Sequence[TaskSpace], pool: TaskSpacePool) -> bool:
+    # the answer depends only on the set, the pool's objects and roles: cache it per pool
+    key = (id(pool), method, frozenset(s.name for s in spaces))
+    hit = _CONFLICT_CACHE.get(key)
+    if hit is not None:
+        return hit
     if method == 'predefined':
-        return predefined_conflict(spaces, pool.objects, pool.roles)
-    return not jacobian_full_row_rank(spaces, pool.objects, pool.roles)
+        value = predefined_conflict(spaces, pool.objects, pool.roles)
+    else:
+        value = not jacobian_full_row_rank(spaces, pool.objects, pool.roles)
+    _CONFLICT_CACHE[key] = value
+    return value
 
 
 def align_to_reference(
     series: Sequence[NDArray[np.float64]], full: Sequence[NDArray[np.float64]],
+    backend: str = 'dtaidistance',
 ) -> tuple[int, NDArray[np.float64]]:
     """DTW-align demonstrations to their medoid.
 
@@ -173,7 +185,7 @@ def align_to_reference(
     Returns the reference position in the list and aligned (J, n_ref, D): for every reference
     sample, the mean of the samples of demonstration j the warping path maps onto it.
     """
-    m = dtw.distance_matrix(series)
+    m = dtw.distance_matrix(series, backend)
     ref = int(np.argmin(m.sum(axis=1)))
     n_ref = len(series[ref])
     out = np.empty((len(series), n_ref, full[0].shape[1]))
@@ -181,7 +193,7 @@ def align_to_reference(
         if j == ref:
             out[j] = f
             continue
-        path = np.asarray(dtw.warping_path(s, series[ref]))
+        path = np.asarray(dtw.warping_path(s, series[ref], backend))
         acc = np.zeros((n_ref, f.shape[1]))
         cnt = np.zeros(n_ref)
         np.add.at(acc, path[:, 1], f[path[:, 0]])
@@ -198,6 +210,7 @@ def select(
     """Run the selector on ``pool`` (module doc)."""
     config = config or SelectionConfig()
     criteria = list(criteria) if criteria is not None else default_criteria()
+    _CONFLICT_CACHE.clear()
     if len(pool.demonstrations) < 2:
         raise InputError(
             f'the selector needs at least 2 demonstrations, the pool has '
@@ -255,7 +268,8 @@ def select(
                    for s in drive])
         for d in pool.demonstrations
     ]
-    ref, aligned_all = align_to_reference(series, [d.values for d in pool.demonstrations])
+    ref, aligned_all = align_to_reference(series, [d.values for d in pool.demonstrations],
+                                          config.variance.dtw_backend)
     times = pool.demonstrations[ref].times.copy()
     context.times, context.aligned, context.reference_index = times, aligned_all, ref
     fitness_dims = _fitness(pool, criteria, context, per_criterion, weights, config)
