@@ -9,7 +9,9 @@ scenarios (leapfrog: 2 objects; basket; pour), 15 Hz demonstrations resampled to
   warping paths AND per-step costs, what the variance criterion uses);
 - ``dtai_dist``: dtaidistance ``dtw_ndim.distance(use_c=True)`` per pair (distances only);
 - ``dtai_path``: dtaidistance ``dtw_ndim.warping_path(use_c=True)`` per pair (paths, as the
-  criterion needs them).
+  criterion needs them);
+- ``selector``: ``ts_selector.dtw.run(pairs, 'dtaidistance')``, the default backend of the
+  variance criterion (dtaidistance's C path plus the per-step costs along it).
 Checks that the distances agree (max relative difference printed).
 """
 
@@ -54,9 +56,10 @@ def main() -> None:
     ap.add_argument('--demos', type=int, nargs='+', default=[4, 8, 12])
     ap.add_argument('--repeat', type=int, default=5)
     args = ap.parse_args()
-    print('| scenario | demos | pairs | own (dist+paths) ms | dtai dist ms | dtai paths ms '
-          '| own / dtai dist | own / dtai paths | max rel diff |')
-    print('|---|---|---|---|---|---|---|---|---|')
+    print('| scenario | demos | pairs | own numpy (dist+paths) ms | dtai dist ms | dtai paths ms '
+          '| selector default ms | own / dtai dist | own / dtai paths | selector / dtai paths '
+          '| max rel diff |')
+    print('|---|---|---|---|---|---|---|---|---|---|---|')
     for scenario in ('leapfrog', 'basket', 'pour'):
         for n in args.demos:
             pairs = pairs_of(scenario, n, seed=n)
@@ -68,11 +71,14 @@ def main() -> None:
                            args.repeat)
             path = best_of(lambda p=pairs: [dtw_ndim.warping_path(a, b, use_c=True) for a, b in p],
                            max(1, args.repeat // 2))
+            default = best_of(lambda p=pairs: dtw.run(p, 'dtaidistance'),
+                              max(1, args.repeat // 2))
             mine = [r.distance for g in groups.values() for r in dtw.batch_dtw(g)]
             ref = [dtw_ndim.distance(a, b, use_c=True) for g in groups.values() for a, b in g]
             rel = max(abs(x - y) / max(y, 1e-12) for x, y in zip(mine, ref, strict=True))
             print(f'| {scenario} | {n} | {len(pairs)} | {1e3 * own:.1f} | {1e3 * dist:.1f} '
-                  f'| {1e3 * path:.1f} | {own / dist:.2f} | {own / path:.2f} | {rel:.1e} |')
+                  f'| {1e3 * path:.1f} | {1e3 * default:.1f} | {own / dist:.2f} '
+                  f'| {own / path:.2f} | {default / path:.2f} | {rel:.1e} |')
 
 
 if __name__ == '__main__':
