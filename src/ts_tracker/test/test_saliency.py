@@ -110,3 +110,13 @@ def test_bad_config() -> None:
         SaliencyConfig(window_s=0.0)
     with pytest.raises(ConfigError):
         SaliencyConfig(hysteresis_margin=-1)
+
+
+def test_an_object_re_placed_between_demonstrations_does_not_become_salient() -> None:
+    def replaced(t: float) -> np.ndarray:  # put 5 cm aside in one frame at t = 1.0
+        return np.array([0.0, 0.05, 0.0]) if t >= 1.0 else np.zeros(3)
+
+    history = run({'blue': ((1, 0.3, 0.8), replaced),
+                   'red': ((1, 0, 0.8), lambda t: shake(t, 1.2, 0.03))}, 3.0)
+    assert all(s != 'blue' for _, s in history)
+    assert first_time(history, 'red', 1.2) - 1.2 <= 0.5

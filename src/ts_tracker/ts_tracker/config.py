@@ -51,6 +51,8 @@ _DESCRIPTIONS = {
     'saliency.lost_timeout_s': 'unseen this long, the salient object is released (s)',
     'saliency.min_samples': 'samples in the window before an object has a saliency',
     'saliency.max_speed_mps': 'a faster position jump restarts the window (re-placed object)',
+    'saliency.rest_jump_m': 'a larger jump straight out of rest restarts the window',
+    'saliency.rest_speed_mps': 'speed below which an object counts as at rest',
     'head.base_position': 'head_base origin in world [x, y, z] (m)',
     'head.base_yaw': 'head_base yaw in world (rad)',
     'head.neck_height': 'tilt axis above the pan joint (m)',

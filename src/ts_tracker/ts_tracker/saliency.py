@@ -17,7 +17,8 @@ once and decays with ``hold_time_constant_s``; another object takes over only wh
 exceeds ``(1 + hysteresis_margin)`` times that held value (and ``min_saliency``). So two objects
 shaken alternately with similar strength do not make the gaze jump, while a clearly stronger
 shake wins at once. An object unseen for ``lost_timeout_s`` loses its salience. A position jump
-faster than ``max_speed_mps`` (an object re-placed, or a tracking switch) restarts its window.
+faster than ``max_speed_mps``, or larger than ``rest_jump_m`` straight out of rest (an object
+re-placed, or a tracking switch), restarts its window.
 """
 
 from __future__ import annotations
@@ -48,6 +49,8 @@ class SaliencyConfig:
     lost_timeout_s: float = 2.0
     min_samples: int = 4
     max_speed_mps: float = 1.5
+    rest_jump_m: float = 0.03
+    rest_speed_mps: float = 0.05
 
     def __post_init__(self) -> None:
         if self.window_s <= 0.0 or self.time_constant_s <= 0.0 or self.hold_time_constant_s <= 0:
@@ -123,11 +126,8 @@ class SaliencyEstimator:
             self.reset()  # time went backwards (bag restarted): start over
         for name, (position, axis) in observations.items():
             history = self._history.setdefault(name, deque())
-            if history:
-                t_last, p_last, _ = history[-1]
-                jump = float(np.linalg.norm(np.asarray(position, float) - p_last))
-                if jump > c.max_speed_mps * max(stamp - t_last, 1e-3):
-                    history.clear()  # re-placed or re-identified: not a movement
+            if history and self._replaced(history, stamp, np.asarray(position, float)):
+                history.clear()  # re-placed or re-identified: not a movement
             history.append((float(stamp), np.asarray(position, float),
                             None if axis is None else np.asarray(axis, float)))
             self._last_seen[name] = float(stamp)
@@ -158,6 +158,22 @@ class SaliencyEstimator:
         switched = self._apply_hysteresis(stamp, saliency)
         self._last_stamp = float(stamp)
         return SaliencyState(float(stamp), saliency, var_pos, var_ori, self._salient, switched)
+
+    def _replaced(self, history: deque[tuple[float, Array, Array | None]], stamp: float,
+                  position: Array) -> bool:
+        """A jump faster than ``max_speed_mps``, or of more than ``rest_jump_m`` straight out of
+        rest (the last samples slower than ``rest_speed_mps``): the object was put somewhere
+        else (between demonstrations) or the track switched, it did not move there."""
+        c = self.config
+        t_last, p_last, _ = history[-1]
+        jump = float(np.linalg.norm(position - p_last))
+        if jump > c.max_speed_mps * max(stamp - t_last, 1e-3):
+            return True
+        if jump <= c.rest_jump_m or len(history) < 3:
+            return False
+        t_old, p_old, _ = history[-3]
+        speed = float(np.linalg.norm(p_last - p_old)) / max(t_last - t_old, 1e-3)
+        return speed < c.rest_speed_mps
 
     def _apply_hysteresis(self, stamp: float, saliency: dict[str, float]) -> bool:
         c = self.config
