@@ -80,3 +80,46 @@ def test_live_equals_offline(ros_graph, tmp_path: Path) -> None:
             worst = max(worst, rel)
     print(f"live vs offline: worst relative score difference {worst:.3g}")
     assert worst <= 1e-6, worst
+
+    # bad input: a pool trajectory holding NaN is reported and dropped, the selector keeps running
+    _publish_nan_pool(ros_graph.env)
+    ros_graph.wait_log('selector', 'holds NaN or inf', timeout=15.0)
+    assert ros_graph.processes['selector'].alive() and ros_graph.processes['pool'].alive()
+
+
+def _publish_nan_pool(env: dict[str, str]) -> None:
+    from trajectory_msgs.msg import JointTrajectory
+
+    from ts_pool.conversions import pool_to_messages
+    from ts_pool.demonstration import RawDemonstration
+    from ts_pool.pool import build_pool
+    from ts_sim.teacher import generate_demonstrations as gen
+
+    sims = gen(load_scenario('basket'), np.random.default_rng(2), 2)
+    pool = build_pool([RawDemonstration(s.index + 50, s.times, s.positions, s.orientations,
+                                        s.salient) for s in sims])
+    trajectories, description = pool_to_messages(pool)
+    trajectories[0].points[2].positions[0] = float('nan')
+    in_process_ros(env)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node('bad_pool', context=ctx)
+    latched100 = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                            durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    pub_t = node.create_publisher(JointTrajectory, '/task_space_pool/demonstrations', latched100)
+    pub_d = node.create_publisher(String, '/task_space_pool/description', LATCHED)
+    executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    executor.add_node(node)
+    try:
+        deadline = time.monotonic() + 5.0
+        while time.monotonic() < deadline and pub_d.get_subscription_count() == 0:
+            executor.spin_once(timeout_sec=0.05)
+        for msg in trajectories:
+            pub_t.publish(msg)
+        pub_d.publish(description)
+        end = time.monotonic() + 1.0
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.05)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
