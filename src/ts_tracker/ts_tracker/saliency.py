@@ -171,7 +171,11 @@ class SaliencyEstimator:
             return True
         if jump <= c.rest_jump_m or len(history) < 3:
             return False
-        t_old, p_old, _ = history[-3]
+        # speed over the last ~0.25 s (long enough that tracking noise does not look like motion)
+        k = len(history) - 3
+        while k > 0 and t_last - history[k - 1][0] <= 0.25:
+            k -= 1
+        t_old, p_old, _ = history[k]
         speed = float(np.linalg.norm(p_last - p_old)) / max(t_last - t_old, 1e-3)
         return speed < c.rest_speed_mps
 
