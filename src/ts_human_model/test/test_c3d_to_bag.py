@@ -7,12 +7,14 @@ import pytest
 from ts_human_model.c3d_to_bag import main
 from ts_human_model.conversions import markers_to_frame
 from ts_human_model.mocap_io import read_c3d, read_qualisys_tsv
-from ts_rosbag import open_bag
+from ts_rosbag import deserialize, open_bag
 
 
 def _read_back(path):
+    """(stamp ns, CDR bytes, type) of every /mocap/markers message; decode only what is checked."""
     with open_bag(path) as bag:
-        return [(t, msg) for _topic, t, msg in bag.messages(['/mocap/markers'])]
+        return [(t, cdr, msgtype) for _topic, t, cdr, msgtype in
+                bag.raw_messages(['/mocap/markers'])]
 
 
 @pytest.mark.parametrize('name', ['kinematics_tennis_serve.c3d', 'markers_analogs.c3d'])
@@ -23,11 +25,11 @@ def test_every_frame_and_label_in_metres(data_dir, tmp_path, name, capsys):
     rec = read_c3d(data_dir / name)
     messages = _read_back(out)
     assert len(messages) == rec.n_frames
-    stamps = np.array([t for t, _ in messages]) * 1e-9
+    stamps = np.array([m[0] for m in messages]) * 1e-9
     assert np.allclose(np.diff(stamps), 1.0 / rec.rate_hz, atol=1e-6)
     seen = set()
     for k in (0, rec.n_frames // 2, rec.n_frames - 1):
-        t, labels, xyz = markers_to_frame(messages[k][1])
+        t, labels, xyz = markers_to_frame(deserialize(messages[k][1], messages[k][2]))
         assert t == pytest.approx(stamps[k])
         visible = [i for i, lb in enumerate(rec.labels) if np.isfinite(rec.positions[k, i]).all()]
         assert labels == [rec.labels[i] for i in visible]  # every visible label, as recorded
