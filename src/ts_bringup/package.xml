@@ -11,6 +11,13 @@
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>ts_rosbag</exec_depend>
+  <exec_depend>ts_tracker</exec_depend>
+  <exec_depend>ts_pool</exec_depend>
+  <exec_depend>ts_selector</exec_depend>
+  <exec_depend>ts_human_model</exec_depend>
+  <exec_depend>ts_reproduction</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -26,6 +26,7 @@ setup(
             'bag_play = ts_bringup.bag_play_node:main',
             'bag_record = ts_bringup.bag_record_node:main',
             'ts_graph_wait = ts_bringup.graph_wait_node:main',
+            'report = ts_bringup.report:main',
         ],
     },
 )

@@ -1,7 +1,10 @@
-"""``ts_graph_wait``: wait until a topic has a publisher or a node is in the graph.
+"""``ts_graph_wait``: wait for something in the ROS graph, for launch scripts.
 
-Used by the shell launch library (``ts_wait_topic``, ``ts_wait_node``). Exit 0 when it is there,
-1 on time-out (with one line saying what was missing).
+- ``--topic T``: until T has a publisher; ``--node N``: until node N is up;
+- ``--settle T ...``: until every T has delivered at least one message and none of them has
+  delivered anything for ``--quiet`` seconds (the graph has finished reacting).
+
+Exit 0 when the condition holds, 1 on time-out, with one line saying what was missing.
 """
 
 from __future__ import annotations
@@ -14,29 +17,76 @@ from .cli_args import OneLineArgumentParser
 
 def main(argv: list[str] | None = None) -> int:
     parser = OneLineArgumentParser(prog='ts_graph_wait',
-                                   description='Wait for a topic publisher or a node.')
+                                   description='Wait for a topic, a node, or a settled graph.')
     parser.add_argument('--topic', action='append', default=[], help='topic that must be published')
     parser.add_argument('--node', action='append', default=[], help='node name that must be up')
+    parser.add_argument('--settle', nargs='+', default=[], metavar='T',
+                        help='topics that must each deliver a message and then fall quiet')
+    parser.add_argument('--quiet', type=float, default=1.5, metavar='S',
+                        help='with --settle: seconds without any message')
     parser.add_argument('--timeout', type=float, default=15.0)
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
-    if not args.topic and not args.node:
-        parser.error('give --topic and/or --node')
+    if not (args.topic or args.node or args.settle):
+        parser.error('give --topic, --node and/or --settle')
 
     import rclpy
     from rclpy.node import Node
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+    from ts_rosbag import UnknownMessageTypeError, message_class
 
     rclpy.init(args=['ts_graph_wait'])
     node = Node('ts_graph_wait')
     deadline = time.monotonic() + args.timeout
+    last_message = {t: 0.0 for t in args.settle}
+    subscriptions = {}
+
+    def subscribe_settle_topics() -> None:
+        for topic in args.settle:
+            if topic in subscriptions:
+                continue
+            types = dict(node.get_topic_names_and_types()).get(topic)
+            if not types:
+                continue
+            try:
+                cls = message_class(types[0])
+            except UnknownMessageTypeError:
+                continue
+            infos = node.get_publishers_info_by_topic(topic)
+            latched = bool(infos) and all(
+                i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos)
+            best_effort = any(
+                i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for i in infos)
+            qos = QoSProfile(depth=10,
+                             reliability=(ReliabilityPolicy.BEST_EFFORT if best_effort
+                                          else ReliabilityPolicy.RELIABLE),
+                             durability=(DurabilityPolicy.TRANSIENT_LOCAL if latched
+                                         else DurabilityPolicy.VOLATILE))
+
+            def on_message(_: bytes, topic: str = topic) -> None:
+                last_message[topic] = time.monotonic()
+
+            subscriptions[topic] = node.create_subscription(cls, topic, on_message, qos, raw=True)
+
     missing: list[str] = []
     try:
         while True:
             names = {n.lstrip('/') for n, _ in node.get_node_names_and_namespaces()}
             missing = [f'node {n}' for n in args.node if n.lstrip('/') not in names]
             missing += [f'topic {t}' for t in args.topic if node.count_publishers(t) == 0]
+            if args.settle:
+                subscribe_settle_topics()
+                rclpy.spin_once(node, timeout_sec=0.05)
+                now = time.monotonic()
+                silent = [t for t, at in last_message.items() if at == 0.0]
+                missing += [f'a message on {t}' for t in silent]
+                newest = max(last_message.values())
+                if not silent and now - newest < args.quiet:
+                    missing.append(f'{args.quiet} s of quiet on {", ".join(args.settle)}')
             if not missing or time.monotonic() > deadline:
                 break
-            time.sleep(0.05)
+            if not args.settle:
+                time.sleep(0.05)
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
