@@ -1,8 +1,9 @@
 name: pour
 description: 'A bottle is lifted, brought next to a glass that stands somewhere else
-  each time, tilted over it to pour and set upright again: the bottle''s orientation
-  (A.2) and its position relative to the glass (A.4) are what is the same in every
-  demonstration.
+  each time, tilted over it to pour (up to 88 degrees, so that the bottle''s axis
+  never points below the horizon, where its sign is not observable for a tracker)
+  and set upright again: the bottle''s orientation (A.2) and its position relative
+  to the glass (A.4) are what is the same in every demonstration.
 
   '
 n_demonstrations: 4
@@ -79,16 +80,16 @@ keyframes:
   frame: blue
   position:
   - 0.0
-  - -0.08
-  - 0.14
-  tilt_deg: 95
+  - -0.09
+  - 0.13
+  tilt_deg: 80
 - t: 0.7
   frame: blue
   position:
   - 0.0
-  - -0.07
-  - 0.13
-  tilt_deg: 105
+  - -0.085
+  - 0.12
+  tilt_deg: 88
 - t: 0.88
   frame: blue
   position:

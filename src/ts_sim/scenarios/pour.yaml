@@ -1,8 +1,9 @@
 name: pour
 description: >
   A bottle is lifted, brought next to a glass that stands somewhere else each time, tilted over
-  it to pour and set upright again: the bottle's orientation (A.2) and its position relative to
-  the glass (A.4) are what is the same in every demonstration.
+  it to pour (up to 88 degrees, so that the bottle's axis never points below the horizon, where
+  its sign is not observable for a tracker) and set upright again: the bottle's orientation (A.2)
+  and its position relative to the glass (A.4) are what is the same in every demonstration.
 n_demonstrations: 4
 rate_hz: 15
 duration_s: 3.2
@@ -23,8 +24,8 @@ keyframes:
   - {t: 0.0, frame: start, position: [0.0, 0.0, 0.0], tilt_deg: 0}
   - {t: 0.06, frame: start, position: [0.0, 0.0, 0.06], tilt_deg: 0}
   - {t: 0.2, frame: blue, position: [0.0, -0.11, 0.17], tilt_deg: 0}
-  - {t: 0.4, frame: blue, position: [0.0, -0.08, 0.14], tilt_deg: 95}
-  - {t: 0.7, frame: blue, position: [0.0, -0.07, 0.13], tilt_deg: 105}
+  - {t: 0.4, frame: blue, position: [0.0, -0.09, 0.13], tilt_deg: 80}
+  - {t: 0.7, frame: blue, position: [0.0, -0.085, 0.12], tilt_deg: 88}
   - {t: 0.88, frame: blue, position: [0.0, -0.10, 0.15], tilt_deg: 20}
   - {t: 1.0, frame: blue, position: [0.0, -0.11, 0.15], tilt_deg: 0}
 expected_task_spaces:

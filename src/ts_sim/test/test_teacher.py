@@ -141,7 +141,7 @@ def test_pour_orientation_is_the_same_in_every_demonstration() -> None:
         q = d.orientations['green']
         axis_z = 1.0 - 2.0 * (q[:, 0] ** 2 + q[:, 1] ** 2)
         tilts.append(np.degrees(np.arccos(np.clip(axis_z, -1, 1))).max())
-    assert min(tilts) > 90.0
+    assert min(tilts) > 80.0 and max(tilts) < 90.0  # the axis stays above the horizon
     assert np.ptp(tilts) < 8.0
 
 
