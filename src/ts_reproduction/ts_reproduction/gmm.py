@@ -158,7 +158,8 @@ def select_order_exhaustive(data: NDArray[np.float64], k_max: int = DEFAULT_K_MA
 def select_order_fast(data: NDArray[np.float64], k_max: int = DEFAULT_K_MAX,
                       reg_covar: float = DEFAULT_REG_COVAR, seed: int = 0,
                       decimation: int = 2, window: int = 1,
-                      proxy_iter: int = 10, n_init: int = DEFAULT_N_INIT) -> ModelOrderResult:
+                      proxy_iter: int = 10, n_init: int = DEFAULT_N_INIT,
+                      margin: float = 1.0) -> ModelOrderResult:
     """Fast BIC heuristic for the number of components.
 
     1. Proxy sweep: for K = 1..k_max fit EM (at most ``proxy_iter`` iterations) on every
@@ -186,7 +187,9 @@ def select_order_fast(data: NDArray[np.float64], k_max: int = DEFAULT_K_MAX,
         return ModelOrderResult(k_best, proxy, time.perf_counter() - started,
                                 fit_gmm(data, k_best, reg_covar, seed, n_init))
     k_proxy = min(proxy, key=proxy.__getitem__)
-    candidates = range(max(1, k_proxy - window), min(k_top, k_proxy + window) + 1)
+    span = max(proxy.values()) - proxy[k_proxy]
+    candidates = [k for k in range(max(1, k_proxy - window), min(k_top, k_proxy + window) + 1)
+                  if k in proxy and proxy[k] - proxy[k_proxy] <= margin * span]
     bic: dict[int, float] = {}
     best: GaussianMixtureModel | None = None
     for k in candidates:
