@@ -90,5 +90,6 @@ def test_unknown_scenario_exits_2_with_one_line(ros_graph) -> None:
     result = ros_graph.run('scene_sim', '--ros-args', '-p', 'scenario:=no_such_scenario',
                            timeout=30)
     assert result.returncode == 2
-    lines = [ln for ln in (result.stdout + result.stderr).splitlines() if ln.strip()]
+    lines = [ln for ln in result.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1 and 'no_such_scenario' in lines[0] and 'not found' in lines[0]
+    assert 'Traceback' not in result.stdout + result.stderr

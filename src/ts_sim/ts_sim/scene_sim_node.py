@@ -10,6 +10,8 @@ rendering cannot keep up with real time.
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
@@ -190,7 +192,7 @@ def main(args: list[str] | None = None) -> None:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except SimError as err:
-        print(f'scene_sim: {err}', flush=True)
+        print(f'scene_sim: {err}', file=sys.stderr, flush=True)
         raise SystemExit(2) from None
     finally:
         if node is not None:
