@@ -47,3 +47,21 @@ def test_bag_without_camera_info_is_refused(tmp_path) -> None:
 def test_missing_bag_is_a_one_line_error(tmp_path) -> None:
     with pytest.raises(BagInputError):
         track_bag(tmp_path / 'nothing')
+
+
+def test_ts_track_cli_evaluates_and_refuses_bad_input(tmp_path) -> None:
+    import subprocess
+    import sys
+
+    bag = tmp_path / 'bag'
+    write_synthetic_bag(bag, frames=20)
+    ok = subprocess.run([sys.executable, '-m', 'ts_tracker.track_cli', str(bag), '--evaluate',
+                         '--csv', str(tmp_path / 'tracks.csv')],
+                        capture_output=True, text=True, timeout=120, check=False)
+    assert ok.returncode == 0, ok.stderr
+    assert '20 stereo pairs tracked' in ok.stdout and 'rmse_mm' in ok.stdout
+    assert (tmp_path / 'tracks.csv').read_text().count('\n') == 1 + 40
+    bad = subprocess.run([sys.executable, '-m', 'ts_tracker.track_cli', str(tmp_path / 'none')],
+                         capture_output=True, text=True, timeout=60, check=False)
+    assert bad.returncode == 2
+    assert bad.stderr.startswith('ts_track: ') and bad.stderr.count('\n') == 1

@@ -1,0 +1,54 @@
+"""Parameter table: the YAML defaults equal the code defaults; bad values are named."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from ts_tracker.config import (
+    CONFIG_DIR,
+    gaze_config_from_parameters,
+    load_parameters,
+    pipeline_config_from_parameters,
+)
+from ts_tracker.errors import ConfigError
+
+
+def test_tracker_yaml_holds_the_code_defaults() -> None:
+    from_yaml = pipeline_config_from_parameters(load_parameters(CONFIG_DIR / 'tracker.yaml'))
+    assert from_yaml == pipeline_config_from_parameters({})
+    assert from_yaml.tracker.names == ('red', 'green', 'blue', 'yellow')
+
+
+def test_gaze_yaml_holds_the_code_defaults() -> None:
+    flat = load_parameters(CONFIG_DIR / 'gaze_controller.yaml', 'gaze_controller')
+    assert gaze_config_from_parameters(flat) == gaze_config_from_parameters({})
+
+
+def test_object_list_and_ranges_come_from_parameters() -> None:
+    config = pipeline_config_from_parameters({
+        'objects': ['orange'], 'orange.hsv_ranges': [10, 150, 80, 20, 255, 255],
+        'orange.min_area_px': 30.0, 'orange.max_area_px': 5000.0, 'orange.min_elongation': 2.5,
+    })
+    (orange,) = config.tracker.objects
+    assert orange.hsv_ranges == (((10, 150, 80), (20, 255, 255)),)
+    assert orange.min_elongation == 2.5
+
+
+@pytest.mark.parametrize(('flat', 'message'), [
+    ({'objects': ['red'], 'red.hsv_ranges': [0, 0, 0]}, '6 integers per range'),
+    ({'objects': ['pink']}, 'has no pink.hsv_ranges'),
+    ({'saliency.window_s': 0.0}, 'bad saliency parameters'),
+    ({'stereo.min_depth_m': 5.0}, 'bad stereo parameters'),
+])
+def test_bad_parameters_are_named(flat: dict, message: str) -> None:
+    with pytest.raises(ConfigError, match=message):
+        pipeline_config_from_parameters(flat)
+
+
+def test_missing_section_is_named(tmp_path: Path) -> None:
+    path = tmp_path / 'p.yaml'
+    path.write_text('other:\n  ros__parameters: {a: 1}\n')
+    with pytest.raises(ConfigError, match='no tracker: ros__parameters'):
+        load_parameters(path)
