@@ -59,7 +59,7 @@ def test_small_bag_is_readable_with_the_agreed_topics(small_bag: Path) -> None:
                 image = compressed_to_bgr(msg)
                 assert image.shape == (480, 640, 3)
                 image_stamps.append(msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec)
-                assert abs(t_ns * 1e-9 - image_stamps[-1]) < 1e-6
+                assert msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec == t_ns
             elif topic == '/stereo/right/camera_info':
                 camera = camera_info_to_camera(msg)
                 assert camera.Tx < 0.0

@@ -35,8 +35,8 @@ def test_head_follows_commands_within_limits(ros_graph) -> None:
     best_effort = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
 
     def on_state(msg: JointState) -> None:
-        stamp = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
-        states.append((stamp, msg.position[0], msg.position[1]))
+        stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        states.append((stamp_ns, msg.position[0], msg.position[1]))
 
     node.create_subscription(JointState, '/head/joint_states', on_state, best_effort)
     node.create_subscription(CompressedImage, '/stereo/left/image_raw/compressed',
@@ -73,8 +73,8 @@ def test_head_follows_commands_within_limits(ros_graph) -> None:
         moves = states[start:]
         assert moves[-1][1] == pytest.approx(limits.pan_max) and moves[-1][2] == limits.tilt_min
         # Velocity limit between received states (best effort may drop some: use the stamps).
-        speeds = [abs(b[1] - a[1]) / (b[0] - a[0]) for a, b in itertools.pairwise(moves)]
-        assert max(speeds) <= limits.pan_velocity * (1.0 + 1e-6)
+        speeds = [abs(b[1] - a[1]) / ((b[0] - a[0]) * 1e-9) for a, b in itertools.pairwise(moves)]
+        assert max(speeds) <= limits.pan_velocity * (1.0 + 1e-5)  # stamps are whole ns
         assert max(speeds) > 0.9 * limits.pan_velocity  # and it does move at the limit
         assert seen['image'] > 3 and seen['truth'] > 3 and seen['index'] >= 1
         assert seen['clock'] > 20

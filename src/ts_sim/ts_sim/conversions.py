@@ -7,6 +7,7 @@ ts_tracker's converters too. Nothing here needs ``rclpy.init``.
 
 from __future__ import annotations
 
+from builtin_interfaces.msg import Time
 from std_msgs.msg import Int32
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -32,11 +33,23 @@ __all__ = [
     'index_msg',
     'msg_to_head_command',
     'seconds_to_stamp',
+    'stamp_from_ns',
 ]
 
 
-def ground_truth_markers(stamp_s: float, state: WorldState, scenario: Scenario) -> MarkerArray:
-    """``/sim/ground_truth``: every object of ``state`` as one Marker (``/tracker/objects``)."""
+def stamp_from_ns(t_ns: int) -> Time:
+    """builtin_interfaces/Time of integer nanoseconds (exact; float seconds near 1.8e9 s are
+    only good to about 240 ns)."""
+    t_ns = int(t_ns)
+    return Time(sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
+
+
+def ground_truth_markers(
+    stamp: float | Time, state: WorldState, scenario: Scenario
+) -> MarkerArray:
+    """``/sim/ground_truth``: every object of ``state`` as one Marker (``/tracker/objects``).
+
+    ``stamp`` is float seconds or a Time."""
     observations = {
         name: (state.positions[name], state.orientations[name]) for name in scenario.objects
     }
@@ -45,7 +58,7 @@ def ground_truth_markers(stamp_s: float, state: WorldState, scenario: Scenario) 
         for name, spec in scenario.objects.items()
     }
     scales = {name: spec.size for name, spec in scenario.objects.items()}
-    msg = observations_to_markers(stamp_s, observations, 'world', colours, scales)
+    msg = observations_to_markers(stamp, observations, 'world', colours, scales)
     for marker in msg.markers:
         if scenario.objects[marker.ns].shape in ('box', 'basket'):
             marker.type = Marker.CUBE

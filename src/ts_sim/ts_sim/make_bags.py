@@ -95,6 +95,7 @@ def write_scenario_bag(
         for t in frames:
             for sub in (0, 1):
                 ts = t + sub * head_dt
+                stamp = conv.stamp_from_ns(_ns(ts))
                 state = timeline.state_at(ts)
                 if state.index != last_index:
                     bag.write('/demonstration/index', _ns(ts), conv.index_msg(state.index))
@@ -102,7 +103,6 @@ def write_scenario_bag(
                 world.neck.command(*gaze.command(state, head_dt))
                 if sub == 0:
                     pan, tilt = world.neck.pan, world.neck.tilt
-                    stamp = conv.seconds_to_stamp(_ns(ts) * 1e-9)
                     views = world.render(state, pan, tilt)
                     for side, info, frame in (('left', left_info, LEFT_FRAME),
                                               ('right', right_info, RIGHT_FRAME)):
@@ -112,9 +112,9 @@ def write_scenario_bag(
                                                        jpeg_quality)
                         bag.write(f'/stereo/{side}/image_raw/compressed', _ns(ts), image)
                     bag.write('/sim/ground_truth', _ns(ts),
-                              conv.ground_truth_markers(_ns(ts) * 1e-9, state, scenario))
+                              conv.ground_truth_markers(stamp, state, scenario))
                 bag.write('/head/joint_states', _ns(ts),
-                          conv.head_to_joint_state(_ns(ts) * 1e-9, world.neck.pan,
+                          conv.head_to_joint_state(stamp, world.neck.pan,
                                                    world.neck.tilt, world.neck.velocity))
                 world.neck.step(head_dt)
     (path / 'scenario.yaml').write_text(scenario.to_yaml())

@@ -141,7 +141,7 @@ class SceneSimNode(Node):
             self.world.neck.command(pan, tilt)
 
     def _stamp(self) -> object:
-        return conv.seconds_to_stamp((self.t0_ns + round(self.sim_t * 1e9)) * 1e-9)
+        return conv.stamp_from_ns(self.t0_ns + round(self.sim_t * 1e9))
 
     def _step(self) -> None:
         if self.sim_t >= self.timeline.duration_s:
@@ -176,8 +176,7 @@ class SceneSimNode(Node):
                 if self.publish_compressed:
                     self.pub_jpeg[side].publish(
                         conv.bgr_to_compressed(image, stamp, frame, self.jpeg_quality))
-            self.pub_truth.publish(conv.ground_truth_markers(
-                (self.t0_ns + round(self.sim_t * 1e9)) * 1e-9, state, self.scenario))
+            self.pub_truth.publish(conv.ground_truth_markers(stamp, state, self.scenario))
         neck.step(self.dt)
         self.sim_t += self.dt
         self.tick += 1
