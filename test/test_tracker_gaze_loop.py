@@ -82,5 +82,6 @@ def test_gaze_centres_the_salient_object_within_2_degrees_in_1_s(ros_graph) -> N
     print(f'salient {name}: gaze within 2 deg after {reached:.2f} s; errors '
           f'{[round(e, 1) for _, e in errors[::3]]}')
     assert reached <= 1.0, errors
-    after = [e for dt, e in errors if dt >= reached]
-    assert np.median(after) < 2.0
+    after = [e for dt, e in errors if dt >= reached]  # while it is shaken and carried
+    assert np.median(after) < 1.5
+    assert np.percentile(after, 90) < 2.5

@@ -166,10 +166,16 @@ def test_gaze_controller_turns_towards_the_salient_object(ros_graph) -> None:
     try:
         ros_graph.start('gaze', 'gaze_controller')
         ros_graph.wait_log('gaze', 'gaze_controller ready')
-        probe.spin(1.0)
+        probe.spin(10.0, until=lambda: objects.get_subscription_count() > 0
+                   and joints.get_subscription_count() > 0)
         salient.publish(String(data='blue'))
-        for k in range(30):
-            joints.publish(conv.head_to_joint_state(k / 30, 0.0, 0.3))
+        deadline = time.monotonic() + 15.0
+        while 'looking at: blue' not in ros_graph.processes['gaze'].log():
+            assert time.monotonic() < deadline, 'gaze_controller never got the salient object'
+            probe.spin(0.1)
+        for k in range(45):  # an ideal neck: the joint state follows the last command
+            pan, tilt = probe.commands[-1] if probe.commands else (0.0, 0.3)
+            joints.publish(conv.head_to_joint_state(k / 30, pan, tilt))
             objects.publish(conv.observations_to_markers(
                 k / 30, {'blue': (target, np.array([0.0, 0.0, 0.0, 1.0]))}))
             probe.spin(1 / 30)

@@ -16,7 +16,7 @@ gaze_controller:
       pan_velocity: 2.0
       tilt_velocity: 1.5
     gaze: {max_pan_velocity: 1.2, max_tilt_velocity: 0.9, gain: 6.0, deadband_rad: 0.004,
-      target_timeout_s: 1.5, resync_rad: 0.3}
+      target_timeout_s: 1.5, resync_rad: 0.3, lead_s: 0.15, velocity_smoothing: 0.5}
     rate_hz: 30.0
     pan_joint: head_pan
     tilt_joint: head_tilt

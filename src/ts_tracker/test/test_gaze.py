@@ -70,3 +70,15 @@ def test_bad_input() -> None:
         controller.set_target(0.0, [math.nan, 0, 0])
     with pytest.raises(ConfigError):
         GazeConfig(gain=0.0)
+
+
+def test_look_ahead_reduces_the_lag_behind_a_moving_target() -> None:
+    def target(t: float) -> np.ndarray:
+        return np.array([0.1, -0.3 + 0.2 * t, 0.8])  # 0.2 m/s sideways
+
+    lagging = []
+    for lead in (0.0, 0.15):
+        trace = simulate(GazeController(GazeConfig(lead_s=lead)), target, 3.0)
+        lagging.append(np.mean([math.degrees(gaze_error(target(t), p, q))
+                                for t, p, q in trace if t > 1.5]))
+    assert lagging[1] < 0.5 * lagging[0]

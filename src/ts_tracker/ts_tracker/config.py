@@ -73,6 +73,8 @@ _DESCRIPTIONS = {
     'gaze.deadband_rad': 'no motion for errors below this (rad)',
     'gaze.target_timeout_s': 'hold the head when the target was not seen this long (s)',
     'gaze.resync_rad': 're-start from the measured head when it is this far off (rad)',
+    'gaze.lead_s': 'aim where the target will be this much later at its velocity (s)',
+    'gaze.velocity_smoothing': 'exponential smoothing factor of the target velocity (0..1]',
 }
 
 _OBJECT_DESCRIPTIONS = {

@@ -86,10 +86,11 @@ class GazeControllerNode(Node):
     def on_objects(self, msg: MarkerArray) -> None:
         if self.salient is None:
             return
-        _, observations = conv.markers_to_observations(msg)
+        stamp, observations = conv.markers_to_observations(msg)
         if self.salient in observations:
             try:
-                self.controller.set_target(time.monotonic(), observations[self.salient][0])
+                self.controller.set_target(stamp, observations[self.salient][0],
+                                           arrival=time.monotonic())
             except ValueError as err:
                 self.warn('target', f'target dropped: {err}')
 
