@@ -69,16 +69,19 @@ def bench_core(pairs: int) -> None:
         right = cv2.imdecode(jpeg_right, cv2.IMREAD_COLOR)
         decode.append(time.perf_counter() - t)
     tracker = StereoTracker(StereoRig.default())
-    times = []
+    times, cpu = [], []
     for _ in range(pairs):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.thread_time()
         result = tracker.process(0.0, left, right, info['pan'], info['tilt'])
+        cpu.append(time.thread_time() - c)
         times.append(time.perf_counter() - t)
-    times_ms = 1e3 * np.array(times)
-    print(f'core: {pairs} stereo pairs 640x480, 4 objects, 1 thread: median '
-          f'{np.median(times_ms):.2f} ms, p95 {np.percentile(times_ms, 95):.2f} ms '
-          f'({1e3 / np.median(times_ms):.0f} pairs/s); JPEG decode of the pair median '
-          f'{1e3 * np.median(decode):.2f} ms')
+    times_ms, cpu_ms = 1e3 * np.array(times), 1e3 * np.array(cpu)
+    load = os.getloadavg()[0]
+    print(f'core: {pairs} stereo pairs 640x480, 4 objects, 1 thread (load average {load:.1f} on '
+          f'{os.cpu_count()} cores): wall median {np.median(times_ms):.2f} ms, p95 '
+          f'{np.percentile(times_ms, 95):.2f} ms ({1e3 / np.median(times_ms):.0f} pairs/s); '
+          f'CPU time median {np.median(cpu_ms):.2f} ms ({1e3 / np.median(cpu_ms):.0f} pairs/s); '
+          f'JPEG decode of the pair median {1e3 * np.median(decode):.2f} ms')
     for name in ('red', 'green', 'blue', 'yellow'):
         pose = result.objects.get(name)
         error = (f'{1e3 * np.linalg.norm(pose.position - info[name]):.1f} mm'
