@@ -7,7 +7,7 @@ searches and their times, then the agreement and the speed-up (sum of exhaustive
 of heuristic time, wall clock and process CPU time), plus the GMM+BIC time for 10
 demonstrations x 200 samples x 7 dimensions.
 
-    .venv/bin/python bench/bench_bic.py [--seeds 6] [--lasa-samples 200] [--markdown]
+    .venv/bin/python bench/bench_bic.py [--seeds 6] [--lasa-samples 200] [--n-init 1]
 """
 
 from __future__ import annotations
@@ -74,12 +74,15 @@ def timed(fn, X):
     return r, time.perf_counter() - w0, time.process_time() - c0
 
 
+N_INIT = 1
+
+
 def run(cases: list[tuple[str, np.ndarray]], label: str) -> dict[str, float]:
     agree = 0
     we = wf = ce = cf = 0.0
     for name, X in cases:
-        ex, w_e, c_e = timed(select_order_exhaustive, X)
-        fa, w_f, c_f = timed(select_order_fast, X)
+        ex, w_e, c_e = timed(lambda X: select_order_exhaustive(X, n_init=N_INIT), X)
+        fa, w_f, c_f = timed(lambda X: select_order_fast(X, n_init=N_INIT), X)
         agree += ex.n_components == fa.n_components
         we, wf, ce, cf = we + w_e, wf + w_f, ce + c_e, cf + c_f
         print(f'{name:28s} N={X.shape[0]:5d} D={X.shape[1]:2d}  exhaustive K={ex.n_components:2d} '
@@ -106,7 +109,7 @@ def timing_10x200x7() -> None:
     times = []
     for _ in range(5):
         w0 = time.perf_counter()
-        mv = learn_movement(LearningInput(t, Y, dims, specs))
+        mv = learn_movement(LearningInput(t, Y, dims, specs), n_init=N_INIT)
         times.append(time.perf_counter() - w0)
     print(f'== GMM + BIC (fast) + GMR, {Y.shape[0]} demos x {Y.shape[1]} samples x {Y.shape[2]} '
           f'dims: median {np.median(times):.3f} s, min {np.min(times):.3f} s '
@@ -117,7 +120,10 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument('--seeds', type=int, default=6)
     p.add_argument('--lasa-samples', type=int, default=200)
+    p.add_argument('--n-init', type=int, default=1, help='EM restarts of every fit (both)')
     args = p.parse_args()
+    global N_INIT
+    N_INIT = args.n_init
     print(f'# load average at start: {os.getloadavg()[0]:.2f}')
     s = run(scenario_cases(args.seeds), 'bundled scenarios')
     la = run(lasa_cases(args.lasa_samples), 'LASA')

@@ -157,9 +157,9 @@ def select_order_exhaustive(data: NDArray[np.float64], k_max: int = DEFAULT_K_MA
 
 def select_order_fast(data: NDArray[np.float64], k_max: int = DEFAULT_K_MAX,
                       reg_covar: float = DEFAULT_REG_COVAR, seed: int = 0,
-                      decimation: int = 2, window: int = 1,
-                      proxy_iter: int = 10, n_init: int = DEFAULT_N_INIT,
-                      margin: float = 1.0) -> ModelOrderResult:
+                      decimation: int = 1, window: int = 1,
+                      proxy_iter: int = 20, n_init: int = DEFAULT_N_INIT,
+                      margin: float = 0.06) -> ModelOrderResult:
     """Fast BIC heuristic for the number of components.
 
     1. Proxy sweep: for K = 1..k_max fit EM (at most ``proxy_iter`` iterations) on every
@@ -167,7 +167,8 @@ def select_order_fast(data: NDArray[np.float64], k_max: int = DEFAULT_K_MAX,
        (one E-step, cheap). Because the likelihood is evaluated on all N samples, the proxy BIC
        estimates the full-data BIC curve instead of the (lower-order) curve of a small data set.
     2. Refinement: fit the full data, exactly as the exhaustive search does, only for the
-       K within ``window`` of the proxy minimum, and return the best of those.
+       K within ``window`` of the proxy minimum whose proxy BIC is within ``margin`` (a
+       fraction of the proxy curve's range) of the minimum, and return the best of those.
 
     Time-indexed demonstrations are strongly oversampled, so the decimated set keeps the shape of
     the data; the refinement makes the chosen model identical to the exhaustive one whenever the

@@ -123,19 +123,19 @@ def variance_blending(std: NDArray[np.float64], w_max: float = 1.0,
 
 def learn_movement(inp: LearningInput, k_max: int = DEFAULT_K_MAX,
                    reg_covar: float = DEFAULT_REG_COVAR, seed: int = 0,
-                   exhaustive: bool = False, n_components: int | None = None
-                   ) -> LearnedMovement:
+                   exhaustive: bool = False, n_components: int | None = None,
+                   n_init: int = 1) -> LearnedMovement:
     """Fit the time-indexed GMM (BIC order unless ``n_components``) and regress over time."""
     inp.validate()
     X = time_indexed_data(inp.times, inp.aligned)
     if n_components is not None:
         from ts_reproduction.gmm import fit_gmm
 
-        model = fit_gmm(X, n_components, reg_covar, seed)
+        model = fit_gmm(X, n_components, reg_covar, seed, n_init)
         order = ModelOrderResult(n_components, {n_components: model.bic}, 0.0, model)
     else:
         search = select_order_exhaustive if exhaustive else select_order_fast
-        order = search(X, k_max=k_max, reg_covar=reg_covar, seed=seed)
+        order = search(X, k_max=k_max, reg_covar=reg_covar, seed=seed, n_init=n_init)
         model = order.model
     mean, cov = gmr(model, np.asarray(inp.times, dtype=float))
     if inp.blending is not None:
