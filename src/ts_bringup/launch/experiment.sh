@@ -109,17 +109,28 @@ for node in "${nodes[@]}"; do
   ts_start "$node" "$node" --ros-args --params-file "$(config_of "$node")"
 done
 ts_wait_log recorder "recording to" 20
-for node in "${nodes[@]}"; do ts_wait_node "$node" 20; done
+node_args=(); for node in "${nodes[@]}"; do node_args+=(--node "$node"); done
+ts_graph_wait "${node_args[@]}" --timeout 30
 progress "graph up: ${nodes[*]} (domain $ROS_DOMAIN_ID); replaying $(basename "$bag") at rate $rate"
 
+# The watcher listens from before the replay (the reproduction's trajectory is not latched) and
+# counts quiet time from the end of the replay on.
+settle=(/task_space_pool/description /task_space_selector/scores /reproduction/joint_trajectory)
+ts_start settle ts_graph_wait --settle "${settle[@]}" --quiet 2.0 --after "$TS_LOG_DIR/played" \
+  --within 20 --timeout 600
 first_input="${inputs[0]}"
 bag_play "$bag" --rate "$rate" --topics "${inputs[@]}" --wait-for-subscribers "$first_input" \
   >"$TS_LOG_DIR/bag_play.log" 2>&1 || { cat "$TS_LOG_DIR/bag_play.log" >&2; exit 1; }
+touch "$TS_LOG_DIR/played"
 progress "$(grep 'bag_play: played' "$TS_LOG_DIR/bag_play.log")"
-
-progress "waiting for selection and reproduction to settle"
-ts_graph_wait --settle /task_space_selector/scores /reproduction/joint_trajectory --quiet 2.0 \
-  --timeout 120 || problems+=("the graph did not settle: $(tail -n 1 "$TS_LOG_DIR"/*.log | tr '\n' ' ' | cut -c1-300)")
+progress "waiting for the pool, the selection and the reproduction to settle"
+if ! wait "$(ts_pid settle)"; then
+  if grep -q "a message on /task_space_pool/description" "$TS_LOG_DIR/settle.log"; then
+    problems+=("the pool published no demonstration: no object of the bag was tracked or no demonstration was complete (see $TS_LOG_DIR/pool.log)")
+  else
+    problems+=("$(grep ts_graph_wait "$TS_LOG_DIR/settle.log" | tail -n 1)")
+  fi
+fi
 kill -INT "$(ts_pid recorder)" 2>/dev/null || true
 wait "$(ts_pid recorder)" 2>/dev/null || true
 progress "$(grep 'bag_record: wrote' "$TS_LOG_DIR/recorder.log" || echo 'recorder wrote nothing')"
