@@ -105,6 +105,7 @@ def test_unknown_object_colours(ros_graph, tmp_path):
     assert set(yaml.safe_load(text)['objects']) == set(renamed.values()), spec['objects']
     scenario = tmp_path / 'purple.yaml'
     scenario.write_text(text)
+    (tmp_path / 'bags').mkdir()
     made = ros_graph.run('make_bags', '--out', str(tmp_path / 'bags'), '--scenario',
                          str(scenario), '--demos', '2', '--rate', '10', timeout=120)
     assert made.returncode == 0, made.stderr

@@ -76,8 +76,13 @@ elif has /tracker/objects; then
   has /attention/salient_object && inputs+=(/attention/salient_object)
 fi
 if has /mocap/markers; then nodes+=(human_model); inputs+=(/mocap/markers); fi
-has /demonstration/index && inputs+=(/demonstration/index)
 if [ "${#inputs[@]}" -eq 0 ] || ! has /demonstration/index; then
+  data_missing=1
+else
+  data_missing=0
+fi
+has /demonstration/index && inputs+=(/demonstration/index)
+if [ "$data_missing" -eq 1 ]; then
   problems+=("bag $bag has neither stereo images, /tracker/objects nor /mocap/markers with /demonstration/index: nothing to learn from")
 fi
 if [ "${#problems[@]}" -gt 0 ]; then
