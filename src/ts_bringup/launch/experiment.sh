@@ -16,7 +16,7 @@ source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib.sh"
 workspace="$(cd "$TS_LAUNCH_DIR/../../.." && pwd)"
 t_start=$(date +%s.%N)
 
-bag="" rate="1.0" results="$workspace/results" placements="20"
+bag="" rate="1.0" results="$workspace/results" placements="10"
 while [ $# -gt 0 ]; do
   case "$1" in
     --rate) rate="$2"; shift 2 ;;

@@ -208,22 +208,27 @@ def fig5_costs(report: Report, costs: list[tuple[float, Any]]) -> None:
 
 def reproduction_figure(report: Report, pool: Any, study: Any) -> None:
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6, 5))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), constrained_layout=True)
     for i, rep in enumerate(study.reproductions[:4]):
+        colour = plt.cm.tab10(i)
         y = rep.result.rollout.y
-        for h in range(y.shape[1]):
-            ax.plot(y[:, h, 0], y[:, h, 1], lw=1.2, color=plt.cm.tab10(i),
-                    label=f'scene {i}: hand {h}' if h == 0 else None)
-        for target in rep.targets.values():
-            ax.plot(target.target[:, 0], target.target[:, 1], ls=':', color=plt.cm.tab10(i))
-            ax.plot(*target.target[-1, :2], 'x', color=plt.cm.tab10(i), ms=8)
-    ax.set_xlabel('world x (m)')
-    ax.set_ylabel('world y (m)')
-    ax.set_aspect('equal', adjustable='datalim')
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    report.figure(fig, 'reproduction.png', 'Reproduced hand paths (solid) and the targets from '
-                  'the learned relation (dotted, end marked x) in new scenes, top view')
+        for ax, (a, b) in zip(axes, ((0, 1), (1, 2)), strict=True):
+            for h in range(y.shape[1]):
+                ax.plot(y[:, h, a], y[:, h, b], lw=1.2, color=colour,
+                        label=f'scene {i}' if h == 0 else None)
+            for target in rep.targets.values():
+                ax.plot(target.target[:, a], target.target[:, b], ls=':', color=colour)
+                ax.plot(target.target[-1, a], target.target[-1, b], 'x', color=colour, ms=8)
+    for ax, (xl, yl, title) in zip(axes, (('x', 'y', 'top view'), ('y', 'z', 'side view')),
+                                   strict=True):
+        ax.set_xlabel(f'world {xl} (m)')
+        ax.set_ylabel(f'world {yl} (m)')
+        ax.set_title(title)
+        ax.set_aspect('equal', adjustable='datalim')
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    report.figure(fig, 'reproduction.png', 'Reproduced hand paths of the robot (solid) and the '
+                  'targets from the learned relation (dotted, end marked x) in new scenes')
 
 
 def _scores_table(result: Any) -> list[str]:
