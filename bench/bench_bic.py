@@ -8,6 +8,7 @@ of heuristic time, wall clock and process CPU time), plus the GMM+BIC time for 1
 demonstrations x 200 samples x 7 dimensions.
 
     .venv/bin/python bench/bench_bic.py [--seeds 6] [--lasa-samples 200] [--n-init 1]
+        [--decimation D --proxy-iter I --window W --margin M]
 """
 
 from __future__ import annotations
@@ -75,6 +76,7 @@ def timed(fn, X):
 
 
 N_INIT = 1
+FAST: dict[str, float] = {}
 
 
 def run(cases: list[tuple[str, np.ndarray]], label: str) -> dict[str, float]:
@@ -82,7 +84,7 @@ def run(cases: list[tuple[str, np.ndarray]], label: str) -> dict[str, float]:
     we = wf = ce = cf = 0.0
     for name, X in cases:
         ex, w_e, c_e = timed(lambda X: select_order_exhaustive(X, n_init=N_INIT), X)
-        fa, w_f, c_f = timed(lambda X: select_order_fast(X, n_init=N_INIT), X)
+        fa, w_f, c_f = timed(lambda X: select_order_fast(X, n_init=N_INIT, **FAST), X)
         agree += ex.n_components == fa.n_components
         we, wf, ce, cf = we + w_e, wf + w_f, ce + c_e, cf + c_f
         print(f'{name:28s} N={X.shape[0]:5d} D={X.shape[1]:2d}  exhaustive K={ex.n_components:2d} '
@@ -121,9 +123,17 @@ def main() -> None:
     p.add_argument('--seeds', type=int, default=6)
     p.add_argument('--lasa-samples', type=int, default=200)
     p.add_argument('--n-init', type=int, default=1, help='EM restarts of every fit (both)')
+    p.add_argument('--decimation', type=int, default=None)
+    p.add_argument('--proxy-iter', type=int, default=None)
+    p.add_argument('--window', type=int, default=None)
+    p.add_argument('--margin', type=float, default=None)
     args = p.parse_args()
+    p_fast = {'decimation': args.decimation, 'proxy_iter': args.proxy_iter,
+              'window': args.window, 'margin': args.margin}
+    FAST.update({k: v for k, v in p_fast.items() if v is not None})
     global N_INIT
     N_INIT = args.n_init
+    print(f'# n_init {N_INIT}, heuristic settings {FAST or "defaults"}')
     print(f'# load average at start: {os.getloadavg()[0]:.2f}')
     s = run(scenario_cases(args.seeds), 'bundled scenarios')
     la = run(lasa_cases(args.lasa_samples), 'LASA')
