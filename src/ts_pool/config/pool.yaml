@@ -6,3 +6,4 @@ pool:
     objects: ['']
     role_spaces: true
     finalize_after_s: 2.0
+    state_dir: ''

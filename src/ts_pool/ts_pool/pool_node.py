@@ -22,6 +22,7 @@ from .demonstration import RawDemonstration, Segmenter
 from .errors import PoolError
 from .pool import PoolConfig, build_pool
 from .resampling import ResampleConfig
+from .restart_state import RestartState, RestartStateError
 
 
 def latched(depth: int) -> QoSProfile:
@@ -55,6 +56,9 @@ class PoolNode(Node):
         self._finalize_after = float(param(
             'finalize_after_s', 2.0,
             'close an open demonstration after this long without observations (0: never)'))
+        state_dir = str(param('state_dir', '',
+                              'restart state folder: closed demonstrations are stored there and '
+                              'reloaded at start (empty: memory only)'))
         self._config = PoolConfig(resample=ResampleConfig(dt, max_gap, min_dur),
                                   role_spaces=roles, objects=tuple(objects))
         self._segmenter = Segmenter()
@@ -69,6 +73,20 @@ class PoolNode(Node):
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
         if self._finalize_after > 0:
             self.create_timer(min(0.5, self._finalize_after / 2), self._on_timer)
+        self._state: RestartState | None = None
+        try:
+            self._state = RestartState(state_dir) if state_dir else None
+        except RestartStateError as err:
+            self.get_logger().error(f'{err}; running without restart state')
+        if self._state is not None:
+            loaded = self._state.load()
+            for problem in loaded.problems:
+                self.get_logger().warning(problem)
+            self._demos = loaded.demonstrations
+            self.get_logger().info(f'restart state {state_dir}: reloaded {len(self._demos)} '
+                                   'demonstrations')
+            if self._demos:
+                self._publish()
         self.get_logger().info(f'pool ready (dt {dt} s, max gap {max_gap} s)')
 
     def _on_objects(self, msg: MarkerArray) -> None:
@@ -103,6 +121,15 @@ class PoolNode(Node):
         self._demos = [d for d in self._demos if d.index != demo.index] + [demo]
         self.get_logger().info(f'demonstration {demo.index} closed: {demo.times.size} frames, '
                                f'salient {demo.salient}')
+        if self._state is not None:
+            try:
+                self._state.append(demo)
+            except RestartStateError as err:
+                self.get_logger().warning(f'restart state not written: {err}',
+                                          throttle_duration_sec=5.0)
+        self._publish()
+
+    def _publish(self) -> None:
         try:
             pool = build_pool(self._demos, self._config)
         except PoolError as err:

@@ -1,0 +1,164 @@
+"""Kill -9 the selector, and separately the pool, in the middle of a replay and restart it: the
+final selection and scores equal ``ts_select --json`` on the same bag (relative difference
+<= 1e-6).
+
+The replayed bag holds ``/tracker/objects`` (written from the simulated teacher), so the tracker
+is not in the loop. The selector recovers from the latched pool topics alone; the pool recovers
+from its restart state (``state_dir``). The pool is killed between two demonstrations (a kill
+inside one loses that demonstration's frames before the restart; docs/robustness.md).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import signal
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+
+from ts_bringup.node_harness import in_process_ros
+from ts_selector.conversions import scores_from_message, selection_from_message
+from ts_selector.track_bags import write_track_bag
+from ts_sim.scenario import load_scenario
+from ts_sim.teacher import generate_demonstrations
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+N_DEMOS = 4
+
+
+def latest_selection(env: dict[str, str], timeout: float = 20.0) -> tuple[DiagnosticArray,
+                                                                           String]:
+    """The latched scores and selection as a late joiner gets them."""
+    in_process_ros(env)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node('restart_probe', context=ctx)
+    got: dict[str, object] = {}
+    node.create_subscription(DiagnosticArray, '/task_space_selector/scores',
+                             lambda m: got.__setitem__('scores', m), LATCHED)
+    node.create_subscription(String, '/task_space_selector/selection',
+                             lambda m: got.__setitem__('selection', m), LATCHED)
+    executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    executor.add_node(node)
+    deadline = time.monotonic() + timeout
+    try:
+        while time.monotonic() < deadline and len(got) < 2:
+            executor.spin_once(timeout_sec=0.1)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    assert len(got) == 2, f'received only {sorted(got)}'
+    return got['scores'], got['selection']  # type: ignore[return-value]
+
+
+def worst_difference(scores_msg: DiagnosticArray, selection_msg: String, offline: dict) -> float:
+    """Assert the same selection and task spaces; return the worst relative score difference."""
+    assert selection_from_message(selection_msg) == offline['selected']
+    live = scores_from_message(scores_msg)
+    assert [s.name for s in scores_msg.status] == [e['name'] for e in offline['task_spaces']]
+    worst = 0.0
+    for entry in offline['task_spaces']:
+        got = live[entry['name']]
+        assert got['selected'] == entry['selected'], entry['name']
+        for key, value in [*entry['scores'].items(), ('score', entry['score'])]:
+            if value is None:
+                assert math.isnan(got[key])
+                continue
+            worst = max(worst, abs(got[key] - value) / max(abs(value), 1e-12))
+    return worst
+
+
+@pytest.fixture(scope='module')
+def track_bag(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
+    """A leapfrog track bag with 10 s pauses between demonstrations, and its offline result."""
+    demos = generate_demonstrations(load_scenario('leapfrog'), np.random.default_rng(33),
+                                    N_DEMOS, noise_m=0.002)
+    bag = write_track_bag(tmp_path_factory.mktemp('restart') / 'leapfrog_tracks', demos,
+                          pause_s=10.0)
+    from ts_bringup.node_harness import RosGraph
+
+    graph = RosGraph(log_dir=tmp_path_factory.mktemp('offline'))
+    offline = json.loads(graph.run('ts_select', str(bag), '--json', check=True).stdout)
+    assert offline['selected'] == ['A.5[salient,other]'], offline['selected']
+    return bag, offline
+
+
+def _play(ros_graph, bag: Path, rate: str) -> None:
+    ros_graph.start('play', 'bag_play', str(bag), '--rate', rate, '--wait-for-subscribers',
+                    '/tracker/objects', '/demonstration/index')
+
+
+@pytest.mark.timeout(120)
+def test_selector_killed_and_restarted_mid_replay(ros_graph, track_bag) -> None:
+    bag, offline = track_bag
+    ros_graph.start('pool', 'pool')
+    ros_graph.start('selector', 'selector')
+    ros_graph.wait_log('pool', 'pool ready')
+    ros_graph.wait_log('selector', 'selector ready')
+    _play(ros_graph, bag, '2')
+    ros_graph.wait_log('selector', 'from 2 demonstrations', timeout=60)
+    ros_graph.signal('selector', signal.SIGKILL)
+    assert ros_graph.wait_exit('selector', timeout=5) == -signal.SIGKILL
+    ros_graph.start('selector_restarted', 'selector')
+    ros_graph.wait_log('selector_restarted', 'selector ready')
+    # the latched pool gives the restarted selector what it missed at once
+    ros_graph.wait_log('selector_restarted', 'from 2 demonstrations', timeout=15)
+    assert ros_graph.wait_exit('play', timeout=60) == 0
+    ros_graph.wait_log('selector_restarted', f'from {N_DEMOS} demonstrations', timeout=30)
+    worst = worst_difference(*latest_selection(ros_graph.env), offline)
+    print(f'selector restarted: worst relative score difference {worst:.3g}')
+    assert worst <= 1e-6
+
+
+@pytest.mark.timeout(120)
+def test_pool_killed_and_restarted_mid_replay_recovers_from_its_state(
+        ros_graph, track_bag, tmp_path: Path) -> None:
+    bag, offline = track_bag
+    state = tmp_path / 'pool_state'
+    pool_args = ('--ros-args', '-p', f'state_dir:={state}')
+    ros_graph.start('pool', 'pool', *pool_args)
+    ros_graph.start('selector', 'selector')
+    ros_graph.wait_log('pool', 'reloaded 0 demonstrations')
+    ros_graph.wait_log('selector', 'selector ready')
+    _play(ros_graph, bag, '2')
+    ros_graph.wait_log('pool', 'demonstration 1 closed', timeout=60)
+    t_kill = time.monotonic()
+    ros_graph.signal('pool', signal.SIGKILL)  # in the (5 s at rate 2) pause after demonstration 1
+    assert ros_graph.wait_exit('pool', timeout=5) == -signal.SIGKILL
+    ros_graph.start('pool_restarted', 'pool', *pool_args)
+    ros_graph.wait_log('pool_restarted', 'reloaded 2 demonstrations', timeout=15)
+    ros_graph.wait_log('pool_restarted', 'pool published: 2 demonstrations')
+    print(f'pool restarted and re-published in {time.monotonic() - t_kill:.2f} s')
+    assert ros_graph.wait_exit('play', timeout=60) == 0
+    ros_graph.wait_log('selector', f'from {N_DEMOS} demonstrations', timeout=30)
+    assert sorted(p.name.split('_', 1)[1] for p in state.iterdir()) == [
+        f'demonstration_{i}' for i in range(N_DEMOS)]
+    worst = worst_difference(*latest_selection(ros_graph.env), offline)
+    print(f'pool restarted: worst relative score difference {worst:.3g}')
+    assert worst <= 1e-6
+
+
+@pytest.mark.timeout(120)
+def test_pool_restarted_without_state_loses_the_earlier_demonstrations(
+        ros_graph, track_bag) -> None:
+    """The control: without ``state_dir`` the restarted pool only has what came after."""
+    bag, _ = track_bag
+    ros_graph.start('pool', 'pool')
+    ros_graph.wait_log('pool', 'pool ready')
+    _play(ros_graph, bag, '2')
+    ros_graph.wait_log('pool', 'demonstration 1 closed', timeout=60)
+    ros_graph.signal('pool', signal.SIGKILL)
+    ros_graph.wait_exit('pool', timeout=5)
+    ros_graph.start('pool_restarted', 'pool')
+    ros_graph.wait_log('pool_restarted', 'pool ready')
+    ros_graph.wait_log('pool_restarted', 'demonstration 2 closed', timeout=30)
+    log = ros_graph.processes['pool_restarted'].log()
+    assert 'pool published: 1 demonstrations' in log, log
