@@ -54,11 +54,14 @@ def test_live_equals_offline(ros_graph, tmp_path: Path) -> None:
     offline = ros_graph.run('ts_select', str(bag), '--json', check=True)
     result = json.loads(offline.stdout)
 
-    ros_graph.start('pool', 'pool')
+    # no idle timeout: a stalled machine must not close a demonstration early
+    ros_graph.start('pool', 'pool', '--ros-args', '-p', 'finalize_after_s:=0.0')
     ros_graph.start('selector', 'selector')
     ros_graph.wait_log('pool', 'pool ready')
     ros_graph.wait_log('selector', 'selector ready')
-    play = ros_graph.run('bag_play', str(bag), '--rate', '3',
+    # recorded timing (x2): the index changes lie half a frame away from the nearest frame, so
+    # arrival order across the topics is the recorded order
+    play = ros_graph.run('bag_play', str(bag), '--rate', '2',
                          '--wait-for-subscribers', '/tracker/objects', '/demonstration/index',
                          timeout=90.0)
     assert play.returncode == 0, play.stderr
