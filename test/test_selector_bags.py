@@ -18,20 +18,10 @@ from ts_selector.offline import select_from_bags
 BAGS = Path(__file__).resolve().parents[1] / 'bags'
 SCENARIO_BAGS = sorted(p.parent for p in BAGS.glob('*/scenario.yaml')
                        if (p.parent / 'metadata.yaml').exists())
-# Known tracker limit (measured 2026-12-14): in bags/pour the tracked principal axis of the bottle
-# tilted by 95-105 degrees is wrong in some demonstrations (e.g. tilt vector rx +1.0 rad where the
-# ground truth has -1.8 rad), so A.2[green] scores 0.21 and only A.4 is selected; on
-# /sim/ground_truth the same pool code selects A.4[blue,green] + A.2[green] as expected.
-KNOWN_TRACKER_LIMITS = {
-    'pour': 'tracked bottle orientation unreliable at 95-105 degrees tilt (ts_tracker)',
-}
-PARAMS = [pytest.param(p, marks=pytest.mark.xfail(reason=KNOWN_TRACKER_LIMITS[p.name],
-                                                   strict=False))
-          if p.name in KNOWN_TRACKER_LIMITS else p for p in SCENARIO_BAGS]
 
 
 @pytest.mark.skipif(not SCENARIO_BAGS, reason='no bundled bags under bags/ yet (ts_sim make_bags)')
-@pytest.mark.parametrize('bag', PARAMS, ids=[p.name for p in SCENARIO_BAGS])
+@pytest.mark.parametrize('bag', SCENARIO_BAGS, ids=[p.name for p in SCENARIO_BAGS])
 def test_selection_matches_expected_task_spaces(bag: Path) -> None:
     scenario = yaml.safe_load((bag / 'scenario.yaml').read_text())
     pool, result = select_from_bags([bag])
