@@ -8,6 +8,7 @@ messages, so a subscriber whose queue is at least that deep loses nothing).
 
 from __future__ import annotations
 
+import os
 import sys
 import threading
 import time
@@ -33,6 +34,7 @@ class PlayOptions:
     wait_for_subscribers: dict[str, int]
     wait_timeout: float
     delay: float
+    realtime: bool
 
 
 def parse_args(argv: list[str]) -> PlayOptions:
@@ -59,6 +61,8 @@ def parse_args(argv: list[str]) -> PlayOptions:
                         help='give up waiting for subscribers after S seconds')
     parser.add_argument('-d', '--delay', type=float, default=0.0, metavar='S',
                         help='sleep S seconds before playing (after publishers are created)')
+    parser.add_argument('--no-realtime', action='store_true',
+                        help='do not ask for a real-time scheduling priority for timed playback')
     args = parser.parse_args(strip_ros_args(argv))
     if not args.max_speed and args.rate <= 0:
         parser.error(f'--rate must be > 0, got {args.rate}')
@@ -77,7 +81,8 @@ def parse_args(argv: list[str]) -> PlayOptions:
         bag=args.bag, rate=args.rate, start_offset=args.start_offset, topics=args.topics,
         remap=parse_remaps(args.remap, 'bag_play'), loop=args.loop, clock_hz=args.clock,
         max_speed=args.max_speed, ack_window=args.ack_window, wait_for_subscribers=waits,
-        wait_timeout=args.wait_timeout, delay=args.delay)
+        wait_timeout=args.wait_timeout, delay=args.delay,
+        realtime=not args.no_realtime and not args.max_speed)
 
 
 def _sleep_until(deadline: float) -> None:
@@ -148,12 +153,14 @@ def play(options: PlayOptions, ros_args: list[str] | None = None) -> int:
     wall_start = time.monotonic()
     played_span_ns = 0
     lateness = 0.0
+    realtime = False
     try:
         if not _wait_for_subscribers(node, options):
             rc = 1
             return rc
         if options.delay > 0:
             time.sleep(options.delay)
+        realtime = options.realtime and _ask_realtime_priority()
         wall_start = time.monotonic()
         while True:
             t0_wall = time.monotonic()
@@ -196,12 +203,25 @@ def play(options: PlayOptions, ros_args: list[str] | None = None) -> int:
         achieved = (played_span_ns / 1e9) / wall if wall > 0 else 0.0
         print(f'bag_play: played {total} messages in {wall:.3f} s '
               f'({total / wall if wall > 0 else 0.0:.1f} msg/s, {achieved:.2f}x recorded time, '
-              f'max lateness {lateness * 1000:.1f} ms) '
+              f'max lateness {lateness * 1000:.1f} ms{", real-time priority" if realtime else ""}) '
               f'[{per_topic}]', flush=True)
         bag.close()
         node.destroy_node()
         rclpy.try_shutdown()
     return rc
+
+
+def _ask_realtime_priority() -> bool:
+    """Round-robin priority 1 for this thread (and the read-ahead thread it starts), if allowed.
+
+    Replay timing is what a recorder downstream stores; on a busy machine a normal-priority
+    player wakes up late by several milliseconds. Without the privilege this is a no-op.
+    """
+    try:
+        os.sched_setscheduler(0, os.SCHED_RR, os.sched_param(1))
+        return True
+    except (AttributeError, OSError, PermissionError):
+        return False
 
 
 def _read_ahead(bag: object, topics: list[str], start_ns: int,
