@@ -89,6 +89,9 @@ class TrackerNode(Node):
         self._colours = {o.name: o.rgba for o in self.config.tracker.objects}
         self._source: dict[str, str] = {}
         self._last_warn: dict[str, float] = {}
+        self._last_stamp: dict[str, int] = {}
+        self._period: dict[str, int] = {}
+        self._skipped: dict[str, int] = {}
         self.frames = 0
 
         self.pub_objects = self.create_publisher(MarkerArray, '/tracker/objects', RELIABLE_50)
@@ -142,9 +145,28 @@ class TrackerNode(Node):
         try:
             image = conv.image_to_bgr(msg) if transport == 'raw' else conv.compressed_to_bgr(msg)
             stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+            self.check_skipped(side, stamp_ns)
             self.publish(self.pipeline.add_image(side, stamp_ns, image))
         except TrackerError as err:
             self.warn(f'image-{side}', f'{side} image dropped: {err}')
+
+    def check_skipped(self, side: str, stamp_ns: int) -> None:
+        """Warn when images of a camera are skipped: the stamp gap to the previous image is
+        more than 1.5 image periods (the period is the smallest gap seen). Sensor-data QoS drops
+        the images a busy tracker cannot take in time (e.g. a bag replayed too fast)."""
+        last = self._last_stamp.get(side)
+        self._last_stamp[side] = stamp_ns
+        if last is None or stamp_ns <= last:  # first image, or time jumped back (bag loop)
+            return
+        gap = stamp_ns - last
+        period = min(gap, self._period.get(side, gap))
+        self._period[side] = period
+        if gap * 2 > period * 3:
+            self._skipped[side] = self._skipped.get(side, 0) + round(gap / period) - 1
+            self.warn(f'behind-{side}', f'{side} images skipped: {self._skipped[side]} so far '
+                                        f'(stamp gap {gap * 1e-9:.3f} s, period '
+                                        f'{period * 1e-9:.3f} s); the tracker falls behind the '
+                                        'image rate, replay slower')
 
     def publish(self, outputs: list[PipelineOutput]) -> None:
         for err in self.pipeline.take_errors():

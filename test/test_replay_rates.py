@@ -1,0 +1,110 @@
+"""Replay bags/leapfrog at 2x and 5x through tracker -> pool -> selector.
+
+2x: the same selection as the recorded rate (= ``ts_select bags/leapfrog``); the scores are not
+exact there (docs/robustness.md: the pool cuts demonstrations by arrival order, and the tracker's
+latency grows with the rate). 5x is beyond the documented limit: the tracker cannot take the
+images in time, and it must say so (a "falls behind" warning naming the skipped images) instead
+of dropping them silently. ``bench/bench_replay_rates.py`` measures the whole rate range.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import time
+
+import pytest
+import rclpy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
+
+from ts_bringup.node_harness import WORKSPACE, RosGraph, in_process_ros
+from ts_selector.conversions import selection_from_message
+
+BAG = WORKSPACE / 'bags' / 'leapfrog'
+PAIRS = 267  # stereo pairs in bags/leapfrog
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+RELIABLE_50 = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
+INPUTS = ('/stereo/left/image_raw/compressed', '/stereo/right/image_raw/compressed',
+          '/stereo/left/camera_info', '/stereo/right/camera_info', '/head/joint_states',
+          '/demonstration/index')
+
+
+@pytest.fixture(scope='module')
+def offline_selection(tmp_path_factory: pytest.TempPathFactory) -> list[str]:
+    graph = RosGraph(log_dir=tmp_path_factory.mktemp('offline'))
+    result = json.loads(graph.run('ts_select', str(BAG), '--json', check=True).stdout)
+    return result['selected']
+
+
+def _replay(ros_graph, rate: str) -> tuple[int, list[str] | None]:
+    """(stereo pairs tracked, final selection) of one replay at ``rate``."""
+    config = WORKSPACE / 'src' / 'ts_tracker' / 'config' / 'tracker.yaml'
+    ros_graph.start('tracker', 'tracker', '--ros-args', '--params-file', str(config),
+                    '-p', 'warn_throttle_s:=0.5')
+    ros_graph.start('pool', 'pool')
+    ros_graph.start('selector', 'selector')
+    for name in ('tracker', 'pool', 'selector'):
+        ros_graph.wait_log(name, f'{name} ready', timeout=30)
+    in_process_ros(ros_graph.env)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node('rate_probe', context=ctx)
+    stamps: set[tuple[int, int]] = set()
+    got: dict[str, String] = {}
+
+    def on_objects(msg: MarkerArray) -> None:
+        if msg.markers:
+            stamps.add((msg.markers[0].header.stamp.sec, msg.markers[0].header.stamp.nanosec))
+
+    node.create_subscription(MarkerArray, '/tracker/objects', on_objects, RELIABLE_50)
+    node.create_subscription(String, '/task_space_selector/selection',
+                             lambda m: got.__setitem__('selection', m), LATCHED)
+    executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    executor.add_node(node)
+
+    def spin(seconds: float, until=lambda: False) -> None:
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline and not until():
+            executor.spin_once(timeout_sec=0.05)
+
+    try:
+        spin(10.0, until=lambda: node.count_publishers('/tracker/objects') > 0)
+        spin(1.0)  # matched with the tracker before the first image
+        play = ros_graph.start('play', 'bag_play', str(BAG), '--rate', rate, '--topics', *INPUTS,
+                               '--wait-for-subscribers', INPUTS[0])
+        spin(60.0, until=lambda: not play.alive())
+        assert ros_graph.wait_exit('play', timeout=5) == 0, play.log()
+        selector = ros_graph.processes['selector']
+        spin(20.0, until=lambda: 'from 4 demonstrations' in selector.log())
+        spin(3.0)  # the pool closes the last demonstration; the selector runs once more
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    selection = selection_from_message(got['selection']) if 'selection' in got else None
+    return len(stamps), selection
+
+
+@pytest.mark.timeout(100)
+def test_replay_at_2x_gives_the_same_selection(ros_graph, offline_selection) -> None:
+    tracked, selection = _replay(ros_graph, '2')
+    print(f'2x: {tracked}/{PAIRS} pairs tracked, selection {selection}')
+    assert selection == offline_selection
+    assert re.search(r'from 4 demonstrations', ros_graph.processes['selector'].log())
+    if tracked < PAIRS:  # a loaded machine may fall behind already: never silently
+        assert 'falls behind' in ros_graph.processes['tracker'].log()
+
+
+@pytest.mark.timeout(100)
+def test_replay_at_5x_warns_that_the_tracker_falls_behind(ros_graph, offline_selection) -> None:
+    tracked, selection = _replay(ros_graph, '5')
+    log = ros_graph.processes['tracker'].log()
+    print(f'5x: {tracked}/{PAIRS} pairs tracked, selection {selection}')
+    counts = [int(n) for n in re.findall(r'images skipped: (\d+) so far', log)]
+    if selection == offline_selection and tracked == PAIRS:
+        return  # a fast machine keeps up: nothing to warn about
+    assert counts, f'{tracked}/{PAIRS} pairs tracked and no warning:\n{log}'
+    assert 'falls behind the image rate' in log
+    assert tracked < PAIRS
