@@ -8,6 +8,7 @@ messages, so a subscriber whose queue is at least that deep loses nothing).
 
 from __future__ import annotations
 
+import itertools
 import os
 import sys
 import threading
@@ -163,10 +164,16 @@ def play(options: PlayOptions, ros_args: list[str] | None = None) -> int:
         realtime = options.realtime and _ask_realtime_priority()
         wall_start = time.monotonic()
         while True:
-            t0_wall = time.monotonic()
+            messages = _read_ahead(bag, list(publishers), start_ns)
+            first = next(messages, None)
+            if first is None:
+                break
+            # The clock starts when the first message is in hand, so reading the first chunk
+            # does not make the whole replay late.
+            t0_wall = time.monotonic() - (first[1] - start_ns) / 1e9 / max(options.rate, 1e-9)
             next_clock = t0_wall
             since_ack = 0
-            for topic, t_ns, data in _read_ahead(bag, list(publishers), start_ns):
+            for topic, t_ns, data in itertools.chain([first], messages):
                 if not options.max_speed:
                     due = t0_wall + (t_ns - start_ns) / 1e9 / options.rate
                     while clock_pub is not None and next_clock < due:
