@@ -5,5 +5,5 @@ pool:
     min_duration_s: 0.2
     objects: ['']
     role_spaces: true
-    finalize_after_s: 2.0
+    finalize_after_s: 0.0
     state_dir: ''

@@ -54,7 +54,7 @@ class PoolNode(Node):
         objects = [o for o in param('objects', [''], 'objects to use (empty: all seen)') if o]
         roles = bool(param('role_spaces', True, 'build the salient/other role-based spaces'))
         self._finalize_after = float(param(
-            'finalize_after_s', 2.0,
+            'finalize_after_s', 0.0,
             'close an open demonstration after this long without observations (0: never)'))
         state_dir = str(param('state_dir', '',
                               'restart state folder: closed demonstrations are stored there and '
