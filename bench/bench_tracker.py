@@ -5,7 +5,8 @@
 1. Core: median and 95th percentile time of ``StereoTracker.process`` on one 640x480 stereo
    pair with 4 objects (red box, green cylinder, blue bottle, yellow box) rendered by ts_sim's
    renderer (room clutter, shading, noise) and passed through JPEG quality 80 as in the bundled
-   bags; one core (OpenCV single-threaded). Also the JPEG decode time of the pair.
+   bags; one core (OpenCV single-threaded). Also the JPEG decode time of the pair. Then the
+   same with shape priors for the two boxes and the cylinder (``<object>.shape``).
 2. ``--node BAG``: replays BAG with ``bag_play --rate RATE`` into a running ``tracker`` node
    (private ROS domain, loopback) and counts the ``/tracker/objects`` messages against the
    stereo pairs played (a 15 Hz bag at rate 2.0 is a 30 Hz stream).
@@ -18,6 +19,7 @@ import os
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 os.environ.setdefault('OMP_NUM_THREADS', '1')  # before numpy and OpenCV load
@@ -27,7 +29,7 @@ import numpy as np
 
 from ts_tracker.camera_model import StereoRig
 from ts_tracker.head_kinematics import DEFAULT_GEOMETRY, camera_poses, look_at
-from ts_tracker.tracker import StereoTracker
+from ts_tracker.tracker import DEFAULT_OBJECTS, StereoTracker, TrackerConfig
 
 
 def render_four_objects(seed: int = 3) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
@@ -59,7 +61,16 @@ def render_four_objects(seed: int = 3) -> tuple[np.ndarray, np.ndarray, dict[str
     return views[0], views[1], {'pan': pan, 'tilt': tilt, **truth}
 
 
-def bench_core(pairs: int) -> None:
+def _with_shape_priors() -> TrackerConfig:
+    """The default objects with the shape priors of the benchmark scene (the bottle has none)."""
+    priors = {'red': ('box', (0.06, 0.06, 0.07)), 'green': ('cylinder', (0.065, 0.065, 0.07)),
+              'yellow': ('box', (0.06, 0.06, 0.06))}
+    objects = tuple(replace(o, shape=priors[o.name][0], size_m=priors[o.name][1])
+                    if o.name in priors else o for o in DEFAULT_OBJECTS)
+    return TrackerConfig(objects=objects)
+
+
+def bench_core(pairs: int, shape_priors: bool = False) -> None:
     cv2.setNumThreads(1)
     jpeg_left, jpeg_right, info = render_four_objects()
     decode = []
@@ -68,7 +79,7 @@ def bench_core(pairs: int) -> None:
         left = cv2.imdecode(jpeg_left, cv2.IMREAD_COLOR)
         right = cv2.imdecode(jpeg_right, cv2.IMREAD_COLOR)
         decode.append(time.perf_counter() - t)
-    tracker = StereoTracker(StereoRig.default())
+    tracker = StereoTracker(StereoRig.default(), _with_shape_priors() if shape_priors else None)
     times, cpu = [], []
     for _ in range(pairs):
         t, c = time.perf_counter(), time.thread_time()
@@ -77,8 +88,9 @@ def bench_core(pairs: int) -> None:
         times.append(time.perf_counter() - t)
     times_ms, cpu_ms = 1e3 * np.array(times), 1e3 * np.array(cpu)
     load = os.getloadavg()[0]
-    print(f'core: {pairs} stereo pairs 640x480, 4 objects, 1 thread (load average {load:.1f} on '
-          f'{os.cpu_count()} cores): wall median {np.median(times_ms):.2f} ms, p95 '
+    label = ' with shape priors (2 boxes, 1 cylinder)' if shape_priors else ''
+    print(f'core{label}: {pairs} stereo pairs 640x480, 4 objects, 1 thread (load average '
+          f'{load:.1f} on {os.cpu_count()} cores): wall median {np.median(times_ms):.2f} ms, p95 '
           f'{np.percentile(times_ms, 95):.2f} ms ({1e3 / np.median(times_ms):.0f} pairs/s); '
           f'CPU time median {np.median(cpu_ms):.2f} ms ({1e3 / np.median(cpu_ms):.0f} pairs/s); '
           f'JPEG decode of the pair median {1e3 * np.median(decode):.2f} ms')
@@ -139,6 +151,7 @@ def main() -> int:
     parser.add_argument('--rate', type=float, default=2.0)
     args = parser.parse_args()
     bench_core(args.pairs)
+    bench_core(args.pairs, shape_priors=True)
     if args.node:
         bench_node(args.node, args.rate)
     return 0

@@ -31,24 +31,32 @@ tracker:
       max_area_px: 80000.0
       min_elongation: 2.0
       rgba: [0.9, 0.1, 0.1, 1.0]
+      shape: none
+      size_m: [0.0, 0.0, 0.0]
     green:
       hsv_ranges: [45, 100, 50, 80, 255, 255]
       min_area_px: 40.0
       max_area_px: 80000.0
       min_elongation: 2.0
       rgba: [0.1, 0.8, 0.2, 1.0]
+      shape: none
+      size_m: [0.0, 0.0, 0.0]
     blue:
       hsv_ranges: [100, 120, 50, 128, 255, 255]
       min_area_px: 40.0
       max_area_px: 80000.0
       min_elongation: 2.0
       rgba: [0.1, 0.3, 0.9, 1.0]
+      shape: none
+      size_m: [0.0, 0.0, 0.0]
     yellow:
       hsv_ranges: [20, 120, 80, 35, 255, 255]
       min_area_px: 40.0
       max_area_px: 80000.0
       min_elongation: 2.0
       rgba: [0.95, 0.85, 0.1, 1.0]
+      shape: none
+      size_m: [0.0, 0.0, 0.0]
     image_transport: auto
     pan_joint: head_pan
     tilt_joint: head_tilt

@@ -83,6 +83,8 @@ _OBJECT_DESCRIPTIONS = {
     'max_area_px': 'largest blob area (full-resolution pixels)',
     'min_elongation': 'ratio of principal standard deviations above which the axis is measured',
     'rgba': 'marker colour [r, g, b, a] in 0..1',
+    'shape': 'shape prior of the centre: none, box or cylinder (standing along world z)',
+    'size_m': 'extent [x, y, z] (m) of the shape prior (a cylinder: [diameter, diameter, height])',
 }
 
 
@@ -128,6 +130,8 @@ def object_parameters(objects: tuple[ObjectColour, ...] = DEFAULT_OBJECTS) -> di
         params[f'{o.name}.max_area_px'] = float(o.max_area_px)
         params[f'{o.name}.min_elongation'] = float(o.min_elongation)
         params[f'{o.name}.rgba'] = [float(v) for v in o.rgba]
+        params[f'{o.name}.shape'] = o.shape
+        params[f'{o.name}.size_m'] = [float(v) for v in o.size_m]
     return params
 
 
@@ -143,6 +147,13 @@ def _section(flat: Mapping[str, Any], prefix: str, cls: type, **extra: Any) -> A
         return cls(**kwargs)
     except (TypeError, ValueError) as err:
         raise ConfigError(f'bad {prefix} parameters: {err}') from err
+
+
+def _size(value: Any, name: str) -> tuple[float, float, float]:
+    values = [float(v) for v in value]
+    if len(values) != 3:
+        raise ConfigError(f'{name}.size_m needs 3 numbers [x, y, z] (m), got {values}')
+    return (values[0], values[1], values[2])
 
 
 def objects_from_parameters(flat: Mapping[str, Any]) -> tuple[ObjectColour, ...]:
@@ -169,6 +180,9 @@ def objects_from_parameters(flat: Mapping[str, Any]) -> tuple[ObjectColour, ...]
             float(get('min_elongation')),
             tuple(float(v) for v in (flat.get(f'{name}.rgba') or defaults.get(
                 f'{name}.rgba', [0.5, 0.5, 0.5, 1.0]))),
+            str(flat.get(f'{name}.shape', defaults.get(f'{name}.shape', 'none'))),
+            _size(flat.get(f'{name}.size_m', defaults.get(f'{name}.size_m', [0.0, 0.0, 0.0])),
+                  name),
         ))
     if not objects:
         raise ConfigError('the objects parameter lists no object')

@@ -19,14 +19,17 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ts_tracker.errors import ConfigError, ImageError
+from ts_tracker.shape_prior import ShapeModel
 
 HsvRange = tuple[tuple[int, int, int], tuple[int, int, int]]
 
 
 @dataclass(frozen=True)
 class ObjectColour:
-    """A tracked object: its name, HSV ranges, blob size limits (full-resolution pixels) and the
-    elongation (ratio of principal standard deviations) above which its axis is measured."""
+    """A tracked object: its name, HSV ranges, blob size limits (full-resolution pixels), the
+    elongation (ratio of principal standard deviations) above which its axis is measured, and an
+    optional shape prior: ``shape`` ``box`` or ``cylinder`` (``none`` = no prior) of extent
+    ``size_m`` (x, y, z metres, z along the object's vertical axis) standing upright in world."""
 
     name: str
     hsv_ranges: tuple[HsvRange, ...]
@@ -34,10 +37,17 @@ class ObjectColour:
     max_area_px: float = 80000.0
     min_elongation: float = 2.0
     rgba: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
+    shape: str = 'none'
+    size_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
         if not self.name:
             raise ConfigError('an object colour needs a name')
+        if self.shape != 'none':
+            try:
+                ShapeModel(self.shape, tuple(self.size_m))
+            except ConfigError as err:
+                raise ConfigError(f'object {self.name!r}: {err}') from err
         if not self.hsv_ranges:
             raise ConfigError(f'object {self.name!r} has no HSV range')
         for lo, hi in self.hsv_ranges:

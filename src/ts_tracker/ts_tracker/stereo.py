@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 from ts_tracker.camera_model import PinholeCamera, StereoRig
 from ts_tracker.errors import ConfigError
 from ts_tracker.segmentation import Blob
+from ts_tracker.shape_prior import ShapePrior
 
 Array = NDArray[np.float64]
 
@@ -120,9 +121,14 @@ class StereoMatcher:
         self._disparity_max = rig.left.fx * rig.baseline / config.min_depth_m
 
     def match(
-        self, left: list[RectifiedBlob], right: list[RectifiedBlob], min_elongation: float
+        self, left: list[RectifiedBlob], right: list[RectifiedBlob], min_elongation: float,
+        prior: ShapePrior | None = None, up: Array | None = None,
     ) -> StereoMeasurement | None:
-        """The most consistent left/right pair of one object's blobs, triangulated, or None."""
+        """The most consistent left/right pair of one object's blobs, triangulated, or None.
+
+        With a shape ``prior`` (and ``up``, world z in the left rectified frame) the centre is
+        the prior's correction of the centroid triangulation (see :mod:`ts_tracker.shape_prior`).
+        """
         if not left or not right:
             return None
         best: tuple[float, int, int, float, float] | None = None
@@ -148,7 +154,11 @@ class StereoMatcher:
                      and right[j].blob.elongation >= min_elongation)
         # the reference point of an object is its silhouette centroid (for a bottle that is
         # below the middle of its height; ts_sim's ground truth uses the same point)
-        position = self.rig.points_from_rectified(left[i].centroid, right[j].centroid)[0]
+        if prior is not None and up is not None:
+            position = prior.correct(left[i].centroid, right[j].centroid,
+                                     left[i].blob.covariance, right[j].blob.covariance, up)
+        else:
+            position = self.rig.points_from_rectified(left[i].centroid, right[j].centroid)[0]
         axis = self._axis(left[i], right[j]) if elongated else None
         return StereoMeasurement(position, axis, dv, disparity)
 

@@ -25,6 +25,7 @@ from ts_tracker.errors import ConfigError, ImageError
 from ts_tracker.geometry import axis_to_quaternion
 from ts_tracker.head_kinematics import DEFAULT_GEOMETRY, HeadGeometry, camera_poses
 from ts_tracker.segmentation import ObjectColour, SegmentationConfig, ViewSegmenter
+from ts_tracker.shape_prior import ShapeModel, ShapePrior
 from ts_tracker.stereo import StereoConfig, StereoMatcher, rectify_blobs
 
 Array = NDArray[np.float64]
@@ -55,7 +56,7 @@ class TrackerConfig:
 
 def objects_from_mapping(spec: Mapping[str, Any]) -> tuple[ObjectColour, ...]:
     """Object colours from a mapping ``{name: {hsv_ranges: [[h,s,v,h,s,v], ...], min_area_px,
-    max_area_px, min_elongation, rgba}}`` (as in config/tracker.yaml)."""
+    max_area_px, min_elongation, rgba, shape, size_m}}`` (as in config/tracker.yaml)."""
     objects = []
     for name, entry in spec.items():
         if not isinstance(entry, Mapping) or 'hsv_ranges' not in entry:
@@ -71,6 +72,10 @@ def objects_from_mapping(spec: Mapping[str, Any]) -> tuple[ObjectColour, ...]:
                   if k in entry}
         if 'rgba' in entry:
             kwargs['rgba'] = tuple(float(v) for v in entry['rgba'])
+        if 'shape' in entry:
+            kwargs['shape'] = str(entry['shape'])
+        if 'size_m' in entry:
+            kwargs['size_m'] = tuple(float(v) for v in entry['size_m'])
         objects.append(ObjectColour(str(name), tuple(ranges), **kwargs))
     return tuple(objects)
 
@@ -84,6 +89,8 @@ def objects_to_mapping(objects: Sequence[ObjectColour]) -> dict[str, dict[str, A
             'max_area_px': o.max_area_px,
             'min_elongation': o.min_elongation,
             'rgba': list(o.rgba),
+            'shape': o.shape,
+            'size_m': list(o.size_m),
         }
         for o in objects
     }
@@ -121,6 +128,8 @@ class StereoTracker:
         self.rig = rig
         self._segmenter = ViewSegmenter(self.config.objects, self.config.segmentation)
         self._matcher = StereoMatcher(rig, self.config.stereo)
+        self._priors = {o.name: ShapePrior(ShapeModel(o.shape, tuple(o.size_m)), rig)
+                        for o in self.config.objects if o.shape != 'none'}
         self._last_axis: dict[str, Array] = {}
         # left rectified -> left optical frame
         self._R_optical_rect = rig.left.R.T
@@ -133,6 +142,8 @@ class StereoTracker:
 
     def reset(self) -> None:
         self._last_axis.clear()
+        for prior in self._priors.values():
+            prior.reset()
 
     def process(
         self, stamp: float, left_bgr: NDArray[np.uint8], right_bgr: NDArray[np.uint8],
@@ -169,7 +180,7 @@ class StereoTracker:
                 continue
             measurement = self._matcher.match(
                 rectify_blobs(self.rig.left, bl), rectify_blobs(self.rig.right, br),
-                obj.min_elongation,
+                obj.min_elongation, self._priors.get(obj.name), R_world_rect[2],
             )
             if measurement is None:
                 missing[obj.name] = 'no epipolar-consistent blob pair'
