@@ -300,9 +300,9 @@ def _fitness(pool: TaskSpacePool, criteria: Sequence[Criterion], context: Criter
              config: SelectionConfig) -> NDArray[np.float64]:
     T, D = context.aligned.shape[1], context.aligned.shape[2]  # type: ignore[union-attr]
     if config.blending == 'eq7':
-        var = VarianceCriterion()
-        f = var.fitness(pool, context)
-        assert f is not None
+        f = VarianceCriterion().fitness(pool, context)
+        if f is None:
+            raise SelectorError('eq. 7 needs the aligned demonstrations')
         return f
     num = np.zeros((T, D))
     den = np.zeros((T, D))
