@@ -16,7 +16,7 @@ source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib.sh"
 workspace="$(cd "$TS_LAUNCH_DIR/../../.." && pwd)"
 t_start=$(date +%s.%N)
 
-bag="" rate="1.0" results="$workspace/results" placements="10"
+bag="" rate="1.0" results="$workspace/results" placements="5"
 while [ $# -gt 0 ]; do
   case "$1" in
     --rate) rate="$2"; shift 2 ;;
@@ -109,6 +109,7 @@ outputs=(/tracker/objects /attention/salient_object /attention/saliency /head_co
          /task_space_selector/scores /task_space_selector/selection /task_space_selector/blending
          /human_model/joint_states /human_model/costs /reproduction/joint_trajectory
          /reproduction/task_path)
+progress "starting ${#nodes[@]} nodes and the recorder"
 ts_start recorder bag_record -o "$work/bag" --topics "${outputs[@]}"
 for node in "${nodes[@]}"; do
   ts_start "$node" "$node" --ros-args --params-file "$(config_of "$node")"
@@ -139,12 +140,14 @@ fi
 kill -INT "$(ts_pid recorder)" 2>/dev/null || true
 wait "$(ts_pid recorder)" 2>/dev/null || true
 progress "$(grep 'bag_record: wrote' "$TS_LOG_DIR/recorder.log" || echo 'recorder wrote nothing')"
-ts_stop_all
+ts_stop_all &   # the nodes shut down while the report is written
+stopping=$!
 
 progress "writing the report"
 report_args=(--results "$work" --bag "$bag" --wall-start "$t_start" --placements "$placements")
 for p in "${problems[@]}"; do report_args+=(--problem "$p"); done
 report "${report_args[@]}"
+wait "$stopping" 2>/dev/null || true
 rm -f "$work/PARTIAL"
 mv "$work" "$results/$run"
 work=""

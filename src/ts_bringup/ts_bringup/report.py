@@ -206,19 +206,19 @@ def fig5_costs(report: Report, costs: list[tuple[float, Any]]) -> None:
                   'arm (right: solid blue, left: dashed red) with the importance threshold')
 
 
-def reproduction_figure(report: Report, pool: Any, study: Any) -> None:
+def reproduction_figure(report: Report, paths: list[tuple[Any, list[Any]]]) -> None:
+    """``paths``: per scene the robot's hand path (T, H, 3) and the target paths (T, 3)."""
     plt = _pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), constrained_layout=True)
-    for i, rep in enumerate(study.reproductions[:4]):
+    for i, (y, targets) in enumerate(paths):
         colour = plt.cm.tab10(i)
-        y = rep.result.rollout.y
         for ax, (a, b) in zip(axes, ((0, 1), (1, 2)), strict=True):
             for h in range(y.shape[1]):
                 ax.plot(y[:, h, a], y[:, h, b], lw=1.2, color=colour,
                         label=f'scene {i}' if h == 0 else None)
-            for target in rep.targets.values():
-                ax.plot(target.target[:, a], target.target[:, b], ls=':', color=colour)
-                ax.plot(target.target[-1, a], target.target[-1, b], 'x', color=colour, ms=8)
+            for target in targets:
+                ax.plot(target[:, a], target[:, b], ls=':', color=colour)
+                ax.plot(target[-1, a], target[-1, b], 'x', color=colour, ms=8)
     for ax, (xl, yl, title) in zip(axes, (('x', 'y', 'top view'), ('y', 'z', 'side view')),
                                    strict=True):
         ax.set_xlabel(f'world {xl} (m)')
@@ -229,6 +229,46 @@ def reproduction_figure(report: Report, pool: Any, study: Any) -> None:
     axes[0].legend(fontsize=7)
     report.figure(fig, 'reproduction.png', 'Reproduced hand paths of the robot (solid) and the '
                   'targets from the learned relation (dotted, end marked x) in new scenes')
+
+
+def _reproduction_study(pool: Any, result: Any, placements: int, conn: Any) -> None:
+    """Worker process: the reproduction study, sent back as JSON plus the paths to draw."""
+    try:
+        from ts_reproduction.offline import reproduce_study
+
+        study = reproduce_study(pool, result, n_placements=placements, seed=0)
+        paths = [(rep.result.rollout.y, [t.target for t in rep.targets.values()])
+                 for rep in study.reproductions[:4]]
+        conn.send((study.to_json(), paths, None))
+    except Exception as err:  # reported by the parent as a step that could not be done
+        conn.send((None, None, f'{type(err).__name__}: {err}'))
+    finally:
+        conn.close()
+
+
+def start_reproduction_study(pool: Any, result: Any, placements: int) -> Callable[[], Any]:
+    """Run the study in a forked process (it and the figures each take one core); the returned
+    function waits for it and gives ``(json, paths)``."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context('fork')
+    parent, child = ctx.Pipe(duplex=False)
+    worker = ctx.Process(target=_reproduction_study, args=(pool, result, placements, child),
+                         daemon=True)
+    worker.start()
+    child.close()
+
+    def wait() -> Any:
+        try:
+            data, paths, error = parent.recv()
+        except EOFError:
+            data, paths, error = None, None, 'the reproduction process died'
+        worker.join(timeout=10)
+        if error:
+            raise RuntimeError(error)
+        return data, paths
+
+    return wait
 
 
 def _scores_table(result: Any) -> list[str]:
@@ -310,6 +350,9 @@ def build_report(results: Path, bag: Path, wall_start: float | None, problems: l
     if run is not None:
         report.step('recomputing the selection from the recorded pool', offline_check)
     pool, result = state.get('pool'), state.get('result')
+    if pool is not None and result is not None and placements > 0:
+        report.step('starting the reproduction study', lambda: state.update(
+            study=start_reproduction_study(pool, result, placements)))
     if pool is not None and result is not None:
         report.lines += ['## Figures', '']
         report.step('Fig. 2', lambda: fig2_demonstrations(report, pool))
@@ -328,10 +371,7 @@ def build_report(results: Path, bag: Path, wall_start: float | None, problems: l
         report.step('Fig. 5', lambda: fig5_costs(report, run.costs))
 
     def reproduction() -> None:
-        from ts_reproduction.offline import reproduce_study
-
-        study = reproduce_study(pool, result, n_placements=placements, seed=0)
-        data = study.to_json()
+        data, paths = state['study']()
         summary['reproduction'] = data
         e, b = data['endpoint_error_m'], data['baseline_endpoint_error_m']
         report.lines += [
@@ -345,9 +385,9 @@ def build_report(results: Path, bag: Path, wall_start: float | None, problems: l
             f'| absolute positions (baseline: {", ".join(data["baseline_task_spaces"])}) '
             f'| {1e3 * b["median"]:.1f} | {1e3 * b["p95"]:.1f} | {1e3 * b["max"]:.1f} |', '',
             f'Joint-limit violations: {data["joint_limit_violations"]}.', '']
-        reproduction_figure(report, pool, study)
+        reproduction_figure(report, paths)
 
-    if pool is not None and result is not None and placements > 0:
+    if 'study' in state:
         report.step('reproduction in new scenes', reproduction)
     if run is not None and run.joint_trajectory is not None:
         n = len(run.joint_trajectory.points)
