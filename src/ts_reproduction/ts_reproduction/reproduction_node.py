@@ -10,6 +10,8 @@ object moved by more than ``replan_threshold_m``. All science is in the core mod
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
@@ -91,6 +93,7 @@ class ReproductionNode(Node):
         self.robot = None
         self.robot_failed = False
         self.planned_scene: dict[str, np.ndarray] | None = None
+        self._warned: dict[str, float] = {}
         self.pub_traj = self.create_publisher(JointTrajectory, '/reproduction/joint_trajectory',
                                               reliable())
         from nav_msgs.msg import Path
@@ -110,8 +113,12 @@ class ReproductionNode(Node):
         self.timer = self.create_timer(self.replan_period, self.on_timer)
         self.get_logger().info('reproduction node ready')
 
-    def warn(self, text: str) -> None:
-        self.get_logger().warning(text, throttle_duration_sec=5.0)
+    def warn(self, key: str, text: str) -> None:
+        """Warning throttled per kind of problem (5 s), so one kind never hides another."""
+        now = time.monotonic()
+        if now - self._warned.get(key, -1e9) >= 5.0:
+            self._warned[key] = now
+            self.get_logger().warning(text)
 
     # -- inputs ---------------------------------------------------------------------------
     def on_pool_trajectory(self, msg: JointTrajectory) -> None:
@@ -121,7 +128,7 @@ class ReproductionNode(Node):
         try:
             self.pool_trajectories[trajectory_index(msg)] = msg
         except PoolError as err:
-            self.warn(f'dropped pool trajectory: {err}')
+            self.warn('pool', f'dropped pool trajectory: {err}')
             return
         self.model_dirty = True
 
@@ -135,7 +142,7 @@ class ReproductionNode(Node):
         try:
             self.selected = selection_from_message(msg)
         except Exception as err:  # YAML errors of any kind: drop the message
-            self.warn(f'dropped selection message: {err}')
+            self.warn('selection', f'dropped selection message: {err}')
             return
         self.model_dirty = True
 
@@ -143,7 +150,7 @@ class ReproductionNode(Node):
         try:
             self.blending = blending_from_message(msg)
         except ReproductionError as err:
-            self.warn(f'dropped blending message: {err}')
+            self.warn('blending', f'dropped blending message: {err}')
             return
         self.model_dirty = True
 
@@ -151,7 +158,7 @@ class ReproductionNode(Node):
         try:
             _stamp, positions = scene_from_markers(msg)
         except Exception as err:  # malformed markers: drop the message
-            self.warn(f'dropped /tracker/objects message: {err}')
+            self.warn('objects', f'dropped /tracker/objects message: {err}')
             return
         self.objects.update(positions)
 
@@ -173,7 +180,7 @@ class ReproductionNode(Node):
             ref = reference_scene(pool, view)
         except Exception as err:  # bad or incomplete inputs: keep running, wait for more
             self.model = None
-            self.warn(f'cannot learn the movement yet: {err}')
+            self.warn('learn', f'cannot learn the movement yet: {err}')
             return
         self.moving = ref.moving
         if self.salient is None:
@@ -215,7 +222,7 @@ class ReproductionNode(Node):
         try:
             rep = reproduce_in_scene(self.robot, self.model, scene, self.moving, cfg)
         except ReproductionError as err:
-            self.warn(f'cannot reproduce in this scene: {err}')
+            self.warn('reproduce', f'cannot reproduce in this scene: {err}')
             return
         header = Header(frame_id='world', stamp=self.get_clock().now().to_msg())
         dt = float(np.median(np.diff(self.model.times)))
