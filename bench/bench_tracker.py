@@ -6,7 +6,8 @@
    pair with 4 objects (red box, green cylinder, blue bottle, yellow box) rendered by ts_sim's
    renderer (room clutter, shading, noise) and passed through JPEG quality 80 as in the bundled
    bags; one core (OpenCV single-threaded). Also the JPEG decode time of the pair. Then the
-   same with shape priors for the two boxes and the cylinder (``<object>.shape``).
+   same with shape priors for the two boxes and the cylinder (``<object>.shape``) and the soft
+   segmentation edge (``segmentation.edge_ramp: 15``), as in ``config/objects/*.yaml``.
 2. ``--node BAG``: replays BAG with ``bag_play --rate RATE`` into a running ``tracker`` node
    (private ROS domain, loopback) and counts the ``/tracker/objects`` messages against the
    stereo pairs played (a 15 Hz bag at rate 2.0 is a 30 Hz stream).
@@ -29,6 +30,7 @@ import numpy as np
 
 from ts_tracker.camera_model import StereoRig
 from ts_tracker.head_kinematics import DEFAULT_GEOMETRY, camera_poses, look_at
+from ts_tracker.segmentation import SegmentationConfig
 from ts_tracker.tracker import DEFAULT_OBJECTS, StereoTracker, TrackerConfig
 
 
@@ -67,7 +69,8 @@ def _with_shape_priors() -> TrackerConfig:
               'yellow': ('box', (0.06, 0.06, 0.06))}
     objects = tuple(replace(o, shape=priors[o.name][0], size_m=priors[o.name][1])
                     if o.name in priors else o for o in DEFAULT_OBJECTS)
-    return TrackerConfig(objects=objects)
+    # as in config/objects/*.yaml: soft segmentation edges with the priors
+    return TrackerConfig(objects=objects, segmentation=SegmentationConfig(edge_ramp=15.0))
 
 
 def bench_core(pairs: int, shape_priors: bool = False) -> None:
@@ -88,7 +91,7 @@ def bench_core(pairs: int, shape_priors: bool = False) -> None:
         times.append(time.perf_counter() - t)
     times_ms, cpu_ms = 1e3 * np.array(times), 1e3 * np.array(cpu)
     load = os.getloadavg()[0]
-    label = ' with shape priors (2 boxes, 1 cylinder)' if shape_priors else ''
+    label = ' with shape priors (2 boxes, 1 cylinder), edge_ramp 15' if shape_priors else ''
     print(f'core{label}: {pairs} stereo pairs 640x480, 4 objects, 1 thread (load average '
           f'{load:.1f} on {os.cpu_count()} cores): wall median {np.median(times_ms):.2f} ms, p95 '
           f'{np.percentile(times_ms, 95):.2f} ms ({1e3 / np.median(times_ms):.0f} pairs/s); '

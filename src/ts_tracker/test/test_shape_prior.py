@@ -102,6 +102,7 @@ def test_yaw_is_followed_between_frames_and_searched_again_after_a_reset() -> No
     rig = StereoRig.default()
     model = ShapeModel('box', (0.06, 0.06, 0.07))
     prior = ShapePrior(model, rig)
+    prior.full_search_every = 15
     centre = np.array([0.05, 0.02, 1.0])
     up = np.array([0.0, -math.cos(0.35), math.sin(0.35)])
 
@@ -116,3 +117,14 @@ def test_yaw_is_followed_between_frames_and_searched_again_after_a_reset() -> No
         assert abs(fit(yaw_deg) - yaw_deg) < 1.0
     prior.reset()
     assert abs(fit(62.0) - 62.0) < 1.0
+
+
+def test_scene_object_files_load_with_their_priors() -> None:
+    from ts_tracker.config import CONFIG_DIR, load_parameters
+
+    files = sorted((CONFIG_DIR / 'objects').glob('*.yaml'))
+    assert {f.stem for f in files} >= {'leapfrog', 'basket', 'place', 'gesture', 'pour'}
+    for path in files:
+        config = pipeline_config_from_parameters(load_parameters(path)).tracker
+        assert any(o.shape != 'none' for o in config.objects), path
+        assert config.names == ('red', 'green', 'blue', 'yellow')

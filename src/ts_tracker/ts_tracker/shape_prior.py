@@ -103,7 +103,9 @@ class ShapePrior:
         else:
             self._yaws = np.zeros(1)
             self._fine = np.zeros(1)
-        self.full_search_every = 15
+        # fine search only around the previous yaw for this many fits between full searches
+        # (faster; 0 = always search the whole period, which the measured figures use)
+        self.full_search_every = 0
         self._previous_yaw: float | None = None
         self._since_full_search = 0
 
@@ -167,8 +169,8 @@ class ShapePrior:
         """The yaw whose predicted silhouette covariances match the observed ones best (a
         coarse search over the symmetry period, then a fine one around the best) and, for that
         yaw, each view's offset (2, 2) of the silhouette centroid from the projected centre.
-        Between full searches (every ``full_search_every`` fits) only the fine search around
-        the previous frame's yaw runs."""
+        With ``full_search_every`` > 0, only the fine search around the previous frame's yaw runs
+        between full searches (faster, but a yaw jump is then followed only at the next one)."""
         observed = np.stack([cov_left, cov_right])[:, None]  # (2, 1, 2, 2)
         scale = np.trace(observed, axis1=-2, axis2=-1)
         best = 0.0

@@ -1,7 +1,9 @@
-# Shape priors of the objects of the 'leapfrog' scenes (measured object sizes, metres); the rest of the
-# parameters are the defaults. Use: ts_track BAG --params src/ts_tracker/config/objects/leapfrog.yaml
-# or tracker --ros-args --params-file src/ts_tracker/config/objects/leapfrog.yaml
+# Object parameters of the 'leapfrog' scenes: shape priors with the measured object sizes (metres) and
+# the soft segmentation edge (sub-pixel silhouettes); everything else is the default. Use:
+#   ts_track BAG --params src/ts_tracker/config/objects/leapfrog.yaml
+#   tracker --ros-args --params-file src/ts_tracker/config/objects/leapfrog.yaml
 tracker:
   ros__parameters:
     red: {shape: box, size_m: [0.06, 0.06, 0.07]}
     green: {shape: cylinder, size_m: [0.065, 0.065, 0.07]}
+    segmentation: {edge_ramp: 15.0}

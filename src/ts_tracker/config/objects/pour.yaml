@@ -1,6 +1,8 @@
-# Shape priors of the objects of the 'pour' scenes (measured object sizes, metres); the rest of the
-# parameters are the defaults. Use: ts_track BAG --params src/ts_tracker/config/objects/pour.yaml
-# or tracker --ros-args --params-file src/ts_tracker/config/objects/pour.yaml
+# Object parameters of the 'pour' scenes: shape priors with the measured object sizes (metres) and
+# the soft segmentation edge (sub-pixel silhouettes); everything else is the default. Use:
+#   ts_track BAG --params src/ts_tracker/config/objects/pour.yaml
+#   tracker --ros-args --params-file src/ts_tracker/config/objects/pour.yaml
 tracker:
   ros__parameters:
     blue: {shape: cylinder, size_m: [0.07, 0.07, 0.1]}  # the glass; the bottle has no prior
+    segmentation: {edge_ramp: 15.0}
