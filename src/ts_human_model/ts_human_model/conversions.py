@@ -1,10 +1,12 @@
 """Conversion between ROS messages and the core types of ts_human_model (the only module that
 knows the message layouts of docs/topics.md for /mocap/markers, /human_model/joint_states and
-/human_model/costs)."""
+/human_model/costs; /human_model/hands uses ts_tracker's /tracker/objects conversion)."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
+from types import SimpleNamespace
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -15,6 +17,8 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from .costs import ArmCosts
 from .errors import HumanModelError
+from .kinetic_criterion import ArmCostTrace, trace_from_sequence
+from .model import SIDES
 
 MARKER_DIAMETER_M = 0.014
 
@@ -118,3 +122,21 @@ def diagnostics_to_costs(msg: DiagnosticArray) -> tuple[float, dict[str, ArmCost
         except (KeyError, ValueError) as err:
             raise HumanModelError(f'status {st.name!r} lacks a numeric {err}') from err
     return seconds_from_stamp(msg.header.stamp), out
+
+
+def costs_to_trace(samples: Sequence[tuple[float, Mapping[str, ArmCosts]]]) -> ArmCostTrace:
+    """The :class:`ArmCostTrace` of one demonstration from its /human_model/costs samples
+    (``diagnostics_to_costs`` results in arrival order), built by the same
+    ``trace_from_sequence`` as the offline path; raises HumanModelError if empty or an arm is
+    missing."""
+    if not samples:
+        raise HumanModelError('no /human_model/costs sample in the demonstration')
+    for t, costs in samples:
+        missing = [side for side in SIDES if side not in costs]
+        if missing:
+            raise HumanModelError(f'costs sample at {t:.3f} s lacks the arms {missing}')
+    sequence = SimpleNamespace(
+        times=np.array([t for t, _ in samples], dtype=float),
+        combined={side: np.array([c[side].combined for _, c in samples]) for side in SIDES},
+        static={side: np.array([c[side].static for _, c in samples]) for side in SIDES})
+    return trace_from_sequence(sequence)

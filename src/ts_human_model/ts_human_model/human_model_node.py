@@ -1,4 +1,11 @@
-"""``human_model`` node: /mocap/markers in; /human_model/joint_states and /human_model/costs out.
+"""``human_model`` node: /mocap/markers in; /human_model/joint_states, /human_model/costs and
+/human_model/hands out.
+
+/human_model/hands carries the model's hands as the pool objects ``left_hand``/``right_hand`` in
+the ``/tracker/objects`` layout (``pipeline.hand_observations``, the offline path's function);
+a frame whose solution is held (too few markers) publishes no hands, and neither does a frame
+between demonstrations (latest /demonstration/index negative): the pool segments by the index as
+it arrives, and hands of the previous pose computed late must not open the next demonstration.
 
 Thin wrapper around :class:`ts_human_model.pipeline.HumanModelPipeline` (the offline tools call
 the same code). A malformed marker message or one whose labels do not match the marker map is
@@ -20,12 +27,14 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Int32
 from visualization_msgs.msg import MarkerArray
 
+from ts_tracker.conversions import observations_to_markers
+
 from .conversions import costs_to_diagnostics, joint_state, markers_to_frame
 from .costs import CostSettings
 from .errors import HumanModelError
 from .ik import IKSettings
 from .model import HumanModel
-from .pipeline import HumanModelPipeline
+from .pipeline import HumanModelPipeline, collect, hand_observations
 
 _PARAMETERS = {
     'marker_map': ('plug_in_gait_upper_body',
@@ -64,15 +73,23 @@ class HumanModelNode(Node):
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.joint_pub = self.create_publisher(JointState, '/human_model/joint_states', reliable)
         self.costs_pub = self.create_publisher(DiagnosticArray, '/human_model/costs', reliable)
+        self.hands_pub = self.create_publisher(
+            MarkerArray, '/human_model/hands',
+            QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
+        # the index first: when both are ready the executor takes them in creation order, and a
+        # bag logs an index change before the marker frame of the same instant
+        self.create_subscription(Int32, '/demonstration/index', self.on_index, latched)
         self.create_subscription(MarkerArray, '/mocap/markers', self.on_markers,
                                  QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
-        self.create_subscription(Int32, '/demonstration/index', self.on_index, latched)
+        self._hand_data = self.pipeline.model.model.createData()
+        self._index: int | None = None
         self.frames = 0
         self.get_logger().info(
             f'human_model ready: {len(model.joint_names)} joints, marker map '
             f'{self.pipeline.marker_map.name} ({len(self.pipeline.marker_map.markers)} markers)')
 
     def on_index(self, msg: Int32) -> None:
+        self._index = int(msg.data)
         self.pipeline.reset()
         self.get_logger().info(f'demonstration index {msg.data}: speed filter and warm start reset')
 
@@ -92,6 +109,11 @@ class HumanModelNode(Node):
         self.joint_pub.publish(joint_state(t, self.pipeline.model.joint_names,
                                            self.pipeline.model.angles(result.ik.q)))
         self.costs_pub.publish(costs_to_diagnostics(t, result.costs, result.held))
+        if not result.held and (self._index is None or self._index >= 0):
+            positions, orientations = hand_observations(self.pipeline.model, collect([result]),
+                                                        data=self._hand_data)
+            self.hands_pub.publish(observations_to_markers(
+                t, {name: (positions[name][0], orientations[name][0]) for name in positions}))
 
 
 def main(args: list[str] | None = None) -> None:

@@ -160,15 +160,16 @@ HAND_OBJECTS = {'left': 'left_hand', 'right': 'right_hand'}
 
 
 def hand_observations(model: HumanModel, sequence: SequenceResult,
-                      names: dict[str, str] | None = None,
+                      names: dict[str, str] | None = None, data: pin.Data | None = None,
                       ) -> tuple[dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]]]:
     """The hands as pool objects: positions (N, 3) and orientations (N, 4, x y z w) per name.
 
     The orientation's local z axis is the hand's long axis pointing from the fingers to the
-    wrist (up in the rest posture, as docs/topics.md asks of object principal axes).
+    wrist (up in the rest posture, as docs/topics.md asks of object principal axes). ``data``:
+    a Pinocchio data of ``model`` to reuse (creating one costs about a millisecond).
     """
     names = names or HAND_OBJECTS
-    data = model.model.createData()
+    data = data if data is not None else model.model.createData()
     positions = {names[s]: np.asarray(sequence.hand[s], dtype=float) for s in SIDES}
     quats = {names[s]: np.zeros((len(sequence.q), 4)) for s in SIDES}
     for k, q in enumerate(sequence.q):

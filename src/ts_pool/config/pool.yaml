@@ -7,3 +7,4 @@ pool:
     role_spaces: true
     finalize_after_s: 0.0
     state_dir: ''
+    object_topics: ['/tracker/objects', '/human_model/hands']

@@ -1,8 +1,10 @@
-"""``pool`` node: segments ``/tracker/objects`` by ``/demonstration/index`` and publishes the
+"""``pool`` node: segments object observations by ``/demonstration/index`` and publishes the
 task-space pool (``/task_space_pool/demonstrations``, ``/task_space_pool/description``).
 
 Every time a demonstration closes (index changes, or no observation for ``finalize_after_s``),
-the pool is rebuilt from all demonstrations so far and re-published (latched). Bad input is
+the pool is rebuilt from all demonstrations so far and re-published (latched). Observations
+come from every topic in ``object_topics`` (``/tracker/objects`` layout; by default the tracker's
+objects and the human model's hands, ``/human_model/hands``). Bad input is
 logged (throttled) and dropped; the node keeps running.
 """
 
@@ -67,7 +69,12 @@ class PoolNode(Node):
         self._pub_demos = self.create_publisher(
             JointTrajectory, '/task_space_pool/demonstrations', latched(100))
         self._pub_desc = self.create_publisher(String, '/task_space_pool/description', latched(1))
-        self.create_subscription(MarkerArray, '/tracker/objects', self._on_objects, RELIABLE_50)
+        topics = [t for t in param(
+            'object_topics', ['/tracker/objects', '/human_model/hands'],
+            'topics with object observations in the /tracker/objects layout (MarkerArray, ns = '
+            'object name): the tracker\'s objects and the human model\'s hands') if t]
+        for topic in dict.fromkeys(topics):
+            self.create_subscription(MarkerArray, topic, self._on_objects, RELIABLE_50)
         self.create_subscription(String, '/attention/salient_object', self._on_salient,
                                  latched(1))
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
@@ -87,13 +94,14 @@ class PoolNode(Node):
                                    'demonstrations')
             if self._demos:
                 self._publish()
-        self.get_logger().info(f'pool ready (dt {dt} s, max gap {max_gap} s)')
+        self.get_logger().info(f'pool ready (dt {dt} s, max gap {max_gap} s, objects from '
+                               f'{", ".join(topics)})')
 
     def _on_objects(self, msg: MarkerArray) -> None:
         try:
             stamp, observations = tracker_objects(msg)
         except Exception as err:
-            self.get_logger().warning(f'dropped /tracker/objects message: {err}',
+            self.get_logger().warning(f'dropped object observation message: {err}',
                                       throttle_duration_sec=5.0)
             return
         self._last_observation = self.get_clock().now()

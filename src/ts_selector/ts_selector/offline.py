@@ -1,7 +1,12 @@
 """Offline selection from rosbag2 folders: the same core as the pool and selector nodes.
 
 A bag with ``/tracker/objects`` is used as it is; a bag with stereo images only is tracked first
-with ts_tracker's offline core (``ts_tracker.offline.track_bag``, the tracker node's code).
+with ts_tracker's offline core (``ts_tracker.offline.track_bag``, the tracker node's code). A
+mocap bag (``/mocap/markers`` and ``/demonstration/index``, no tracks, no images) goes through the
+human model (``ts_human_model.offline.kinetic_inputs_from_bag``, the human_model node's
+pipeline): its hands become the pool objects ``left_hand``/``right_hand`` (no salient object) and
+its per-demonstration arm cost traces feed the kinetic criterion, which :func:`select_from_bags`
+adds to the default criteria when any bag had markers.
 ``/sim/ground_truth`` is never read here. The messages ``/tracker/objects``,
 ``/attention/salient_object`` and ``/demonstration/index`` are fed in log-time order into the
 same :class:`~ts_pool.demonstration.Segmenter` the pool node uses; the open demonstration is
@@ -23,10 +28,12 @@ from ts_rosbag import BagError, open_bag
 from .criteria import Criterion
 from .errors import InputError
 from .selection import SelectionConfig, SelectionResult, select
+from .selection import default_criteria as selection_default_criteria
 
 OBJECTS = '/tracker/objects'
 SALIENT = '/attention/salient_object'
 INDEX = '/demonstration/index'
+MARKERS = '/mocap/markers'
 IMAGE_TOPICS = ('/stereo/left/image_raw', '/stereo/left/image_raw/compressed')
 
 
@@ -54,8 +61,17 @@ def _segment_messages(messages: Any) -> list[RawDemonstration]:
 def read_bag_demonstrations(path: str | Path,
                             progress: Callable[[str], None] | None = None,
                             ) -> list[RawDemonstration]:
-    """Raw demonstrations of one bag (tracking its images first if it has no tracks)."""
+    """Raw demonstrations of one bag (tracking its images or running the human model on its
+    markers first if it has no tracks)."""
+    return read_bag_inputs(path, progress)[0]
+
+
+def read_bag_inputs(path: str | Path, progress: Callable[[str], None] | None = None,
+                    ) -> tuple[list[RawDemonstration], dict[int, Any] | None]:
+    """Raw demonstrations of one bag and, for a mocap bag, the arm cost traces per
+    demonstration index (``ts_human_model.kinetic_criterion.ArmCostTrace``; None otherwise)."""
     path = Path(path)
+    source = 'tracks'
     try:
         with open_bag(path) as bag:
             topics = set(bag.topics)
@@ -65,18 +81,44 @@ def read_bag_demonstrations(path: str | Path,
                 wanted = [t for t in (OBJECTS, SALIENT, INDEX) if t in topics]
                 demos = _segment_messages(bag.messages(wanted))
             elif any(t in topics for t in IMAGE_TOPICS):
-                demos = None
+                source = 'images'
+            elif MARKERS in topics and bag.topics[MARKERS].count > 0:
+                source = 'markers'
             else:
                 raise InputError(
-                    f'bag {path} holds no {OBJECTS} messages and no stereo images '
+                    f'bag {path} holds no {OBJECTS} messages, no stereo images and no {MARKERS} '
                     f'(topics: {sorted(topics) or "none"})')
     except BagError as err:
         raise InputError(str(err)) from None
-    if demos is None:
+    traces = None
+    if source == 'images':
         demos = _track_and_segment(path, progress)
+    elif source == 'markers':
+        demos, traces = _mocap_demonstrations(path, progress)
     if not demos:
         raise InputError(f'bag {path} holds no demonstration ({INDEX} never >= 0 with objects)')
-    return demos
+    return demos, traces
+
+
+def _mocap_demonstrations(path: Path, progress: Callable[[str], None] | None,
+                          ) -> tuple[list[RawDemonstration], dict[int, Any]]:
+    try:
+        from ts_human_model.errors import HumanModelError
+        from ts_human_model.offline import kinetic_inputs_from_bag
+    except ImportError as err:
+        raise InputError(
+            f'bag {path} has only mocap markers and the human model cannot be loaded: {err}'
+        ) from None
+    if progress:
+        progress(f'running the human model on the markers of {path}')
+    try:
+        inputs = kinetic_inputs_from_bag(path)
+    except HumanModelError as err:
+        raise InputError(f'human model on {path} failed: {err}') from None
+    demos = [RawDemonstration(index=k, times=inputs.times[k], positions=inputs.positions[k],
+                              orientations=inputs.orientations[k], salient=None)
+             for k in sorted(inputs.times)]
+    return demos, dict(inputs.traces)
 
 
 def _track_and_segment(path: Path, progress: Callable[[str], None] | None,
@@ -129,14 +171,27 @@ def demonstrations_from_bags(paths: Sequence[str | Path],
                              progress: Callable[[str], None] | None = None,
                              ) -> list[RawDemonstration]:
     """Raw demonstrations of all bags (renumbered if indices clash)."""
+    return inputs_from_bags(paths, progress)[0]
+
+
+def inputs_from_bags(paths: Sequence[str | Path],
+                     progress: Callable[[str], None] | None = None,
+                     ) -> tuple[list[RawDemonstration], dict[int, Any]]:
+    """Raw demonstrations of all bags (renumbered 0, 1, ... if indices clash) and the arm cost
+    traces of the mocap bags' demonstrations under the same (renumbered) indices."""
     if not paths:
         raise InputError('no bag given')
-    per_bag = [read_bag_demonstrations(p, progress) for p in paths]
-    demos = [d for bag in per_bag for d in bag]
+    per_bag = [read_bag_inputs(p, progress) for p in paths]
+    demos: list[RawDemonstration] = []
+    traces: list[Any] = []
+    for bag_demos, bag_traces in per_bag:
+        for d in bag_demos:
+            demos.append(d)
+            traces.append(None if bag_traces is None else bag_traces.get(d.index))
     if len({d.index for d in demos}) != len(demos):
         for k, d in enumerate(demos):
             d.index = k
-    return demos
+    return demos, {d.index: t for d, t in zip(demos, traces, strict=True) if t is not None}
 
 
 def select_from_bags(
@@ -146,10 +201,31 @@ def select_from_bags(
     criteria: Sequence[Criterion] | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> tuple[TaskSpacePool, SelectionResult]:
-    """Build the pool from ``paths`` and run the selector; InputError on unusable input."""
-    demos = demonstrations_from_bags(paths, progress)
+    """Build the pool from ``paths`` and run the selector; InputError on unusable input.
+
+    Without explicit ``criteria``: the default criteria, plus the kinetic criterion
+    (``ts_human_model.kinetic_criterion.KineticCriterion``) when any bag had mocap markers."""
+    demos, traces = inputs_from_bags(paths, progress)
     try:
         pool = build_pool(demos, pool_config)
     except PoolError as err:
         raise InputError(str(err)) from None
+    if criteria is None:
+        criteria = default_criteria(traces)
     return pool, select(pool, criteria, selection_config)
+
+
+def default_criteria(traces: dict[int, Any] | None = None) -> list[Criterion]:
+    """The selector's default criteria, plus the kinetic criterion over ``traces`` (arm cost
+    traces per demonstration index) if there are any: what ``ts_select`` uses."""
+    return [*selection_default_criteria(), *kinetic_criteria(traces)]
+
+
+def kinetic_criteria(traces: dict[int, Any] | None) -> list[Criterion]:
+    """``[KineticCriterion(traces)]`` (ts_human_model) if there are traces, else ``[]``; the
+    selector node adds the same to its criteria."""
+    if not traces:
+        return []
+    from ts_human_model.kinetic_criterion import KineticCriterion
+
+    return [KineticCriterion(traces)]

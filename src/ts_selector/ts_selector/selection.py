@@ -175,6 +175,17 @@ def _conflicts(method: str, spaces: Sequence[TaskSpace], pool: TaskSpacePool) ->
     return value
 
 
+def _static_basis(candidate: TaskSpace, static: Sequence[TaskSpace], pool: TaskSpacePool,
+                  config: SelectionConfig) -> list[TaskSpace]:
+    """The static task spaces that may make ``candidate`` redundant: neither the candidate
+    itself nor a static space that conflicts with it (shares its rows, e.g. A.3 of the same
+    object), which only says the same thing; otherwise a static space could never be chosen
+    once anything is, and such spaces are exactly the ones only the kinetic criterion
+    speaks for."""
+    return [t for t in static if t is not candidate and t.name != candidate.name
+            and not _conflicts(config.conflict_method, [t, candidate], pool)]
+
+
 def align_to_reference(
     series: Sequence[NDArray[np.float64]], full: Sequence[NDArray[np.float64]],
     backend: str = 'dtaidistance',
@@ -250,7 +261,8 @@ def select(
         elif _conflicts(config.conflict_method, [*chosen, s], pool):
             winners = [c.name for c in chosen if _conflicts(config.conflict_method, [c, s], pool)]
             reason = f'conflicts with {", ".join(winners or [c.name for c in chosen])}'
-        elif chosen and redundant(s, [*chosen, *static], pool.objects, pool.roles):
+        elif chosen and redundant(s, [*chosen, *_static_basis(s, static, pool, config)],
+                                  pool.objects, pool.roles):
             reason = f'redundant: determined by {", ".join(c.name for c in chosen)} and the ' \
                      'static task spaces'
         else:

@@ -1,6 +1,11 @@
 """``selector`` node: runs the task space selector on the latched pool topics.
 
-Subscribes ``/task_space_pool/demonstrations`` and ``/task_space_pool/description``; whenever the
+Subscribes ``/task_space_pool/demonstrations`` and ``/task_space_pool/description``, and
+``/human_model/costs`` with ``/demonstration/index``: the cost samples of each demonstration are
+collected into its arm cost trace (``ts_human_model.conversions.costs_to_trace``, the same trace
+the offline path builds) when the demonstration closes, and the kinetic criterion is added to the
+criteria when the pool's demonstrations have traces (``ts_selector.offline.kinetic_criteria``,
+as ``ts_select`` does). Whenever the
 description and one trajectory per listed demonstration (with the described dimensions) are
 there and differ from what was last processed, it rebuilds the pool (``ts_pool.conversions``),
 runs ``ts_selector.selection.select`` and publishes ``/task_space_selector/scores``
@@ -19,7 +24,7 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from std_msgs.msg import Header, String
+from std_msgs.msg import Header, Int32, String
 from trajectory_msgs.msg import JointTrajectory
 
 from ts_pool.conversions import messages_to_pool, parse_description, trajectory_index
@@ -28,6 +33,7 @@ from ts_pool.errors import PoolError
 from .conversions import result_to_blending, result_to_scores, result_to_selection
 from .criteria import AttentionCriterion, VarianceConfig, VarianceCriterion
 from .errors import SelectorError
+from .offline import kinetic_criteria
 from .selection import SelectionConfig, select
 
 
@@ -73,6 +79,9 @@ class SelectorNode(Node):
             VarianceCriterion(float(param('variance_weight', 1.0, 'weight of variance'))),
             AttentionCriterion(float(param('attention_weight', 0.5, 'weight of attention'))),
         ]
+        self._traces: dict[int, object] = {}
+        self._cost_index: int | None = None
+        self._cost_samples: list = []
         self._trajectories: dict[int, JointTrajectory] = {}
         self._description: String | None = None
         self._done_key = ''
@@ -86,7 +95,47 @@ class SelectorNode(Node):
                                  self._on_trajectory, latched(100))
         self.create_subscription(String, '/task_space_pool/description', self._on_description,
                                  latched(1))
+        self.create_subscription(DiagnosticArray, '/human_model/costs', self._on_costs,
+                                 QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
+        self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
         self.get_logger().info('selector ready')
+
+    def _on_costs(self, msg: DiagnosticArray) -> None:
+        from ts_human_model.conversions import diagnostics_to_costs
+        from ts_human_model.errors import HumanModelError
+
+        if self._cost_index is None:
+            return
+        try:
+            t, costs = diagnostics_to_costs(msg)
+        except HumanModelError as err:
+            self.get_logger().warning(f'dropped /human_model/costs message: {err}',
+                                      throttle_duration_sec=5.0)
+            return
+        if self._cost_samples and t <= self._cost_samples[-1][0]:
+            return
+        self._cost_samples.append((t, costs))
+
+    def _on_index(self, msg: Int32) -> None:
+        index = int(msg.data)
+        if index == self._cost_index:
+            return
+        closed, samples = self._cost_index, self._cost_samples
+        self._cost_index = index if index >= 0 else None
+        self._cost_samples = []
+        if closed is None or not samples:
+            return
+        from ts_human_model.conversions import costs_to_trace
+        from ts_human_model.errors import HumanModelError
+
+        try:
+            self._traces[closed] = costs_to_trace(samples)
+        except HumanModelError as err:
+            self.get_logger().warning(f'demonstration {closed}: no cost trace: {err}',
+                                      throttle_duration_sec=5.0)
+            return
+        self.get_logger().info(f'demonstration {closed}: cost trace of {len(samples)} samples')
+        self._try_select()
 
     def _on_trajectory(self, msg: JointTrajectory) -> None:
         try:
@@ -109,7 +158,21 @@ class SelectorNode(Node):
             if msg is None or len(msg.joint_names) != dims:
                 return None
             h.update(f'{index}:{len(msg.points)}:{id(msg)}'.encode())
+            trace = self._traces.get(int(index))
+            h.update(f'trace:{0 if trace is None else id(trace)}'.encode())
         return h.hexdigest()
+
+    def _criteria_for(self, demonstrations: list[int]) -> list:
+        traces = {k: self._traces[k] for k in demonstrations if k in self._traces}
+        if traces and len(traces) < len(demonstrations):
+            missing = [k for k in demonstrations if k not in traces]
+            self.get_logger().warning(
+                f'no cost trace for demonstrations {missing}: kinetic criterion left out',
+                throttle_duration_sec=5.0)
+            traces = {}
+        if not traces:
+            return list(self._criteria)
+        return [*self._criteria, *kinetic_criteria(traces)]
 
     def _try_select(self) -> None:
         if self._description is None:
@@ -125,7 +188,8 @@ class SelectorNode(Node):
             return
         self._done_key = key
         try:
-            result = select(pool, self._criteria, self._config)
+            result = select(pool, self._criteria_for([d.index for d in pool.demonstrations]),
+                            self._config)
         except SelectorError as err:
             self.get_logger().warning(f'no selection: {err}', throttle_duration_sec=5.0)
             return
