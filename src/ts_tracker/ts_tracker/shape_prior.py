@@ -63,23 +63,17 @@ class ShapeModel:
         return r * np.column_stack([np.cos(angles), np.sin(angles)])
 
 
-def _prism_triangles(section: Array, half_height: float) -> tuple[Array, Array]:
-    """Triangles (T, 3, 3) of a prism's faces (object frame) and each one's outward face normal
-    (T, 3): the caps as fans, each side quad as two triangles."""
-    n = len(section)
-    bottom = np.column_stack([section, np.full(n, -half_height)])
-    top = np.column_stack([section, np.full(n, half_height)])
-    triangles, normals = [], []
+def _prism_triangles(n: int) -> NDArray[np.int64]:
+    """Vertex indices (T, 3) of the triangles of a prism whose vertices are the bottom ring
+    (0..n-1) and the top ring (n..2n-1) of a counter-clockwise section: the caps as fans, each
+    side as two triangles; every triangle counter-clockwise about its outward normal."""
+    triangles = []
     for k in range(1, n - 1):
-        triangles += [[bottom[0], bottom[k + 1], bottom[k]], [top[0], top[k], top[k + 1]]]
-        normals += [[0.0, 0.0, -1.0], [0.0, 0.0, 1.0]]
+        triangles += [[0, k + 1, k], [n, n + k, n + k + 1]]
     for i in range(n):
         j = (i + 1) % n
-        edge = section[j] - section[i]
-        outward = np.array([edge[1], -edge[0], 0.0]) / np.linalg.norm(edge)
-        triangles += [[bottom[i], bottom[j], top[j]], [bottom[i], top[j], top[i]]]
-        normals += [outward, outward]
-    return np.array(triangles), np.array(normals)
+        triangles += [[i, j, n + j], [i, n + j, n + i]]
+    return np.array(triangles)
 
 
 class ShapePrior:
@@ -93,7 +87,7 @@ class ShapePrior:
         h = 0.5 * model.size[2]
         self._local = np.vstack([np.column_stack([section, np.full(len(section), -h)]),
                                  np.column_stack([section, np.full(len(section), h)])])
-        self._triangles, self._normals = _prism_triangles(section, h)
+        self._triangles = _prism_triangles(len(section))
         period = model.yaw_period
         if period > 0.0:
             count = max(round(math.degrees(period) / yaw_step_deg), 1)
@@ -116,37 +110,38 @@ class ShapePrior:
     # -- prediction ------------------------------------------------------------------------------
     def _rotations(self, up: Array, yaws: Array) -> Array:
         """Object -> left rectified rotations (K, 3, 3) with local z = ``up``."""
-        z = up / np.linalg.norm(up)
+        z = up / math.sqrt(float(up @ up))
         ref = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 0.0, 1.0])
-        x0 = ref - np.dot(ref, z) * z
-        x0 /= np.linalg.norm(x0)
-        y0 = np.cross(z, x0)
+        x0 = ref - float(ref @ z) * z
+        x0 /= math.sqrt(float(x0 @ x0))
+        y0 = np.array([z[1] * x0[2] - z[2] * x0[1], z[2] * x0[0] - z[0] * x0[2],
+                       z[0] * x0[1] - z[1] * x0[0]])
         c, s = np.cos(yaws)[:, None], np.sin(yaws)[:, None]
-        x = c * x0 + s * y0
-        y = -s * x0 + c * y0
-        return np.stack([x, y, np.broadcast_to(z, x.shape)], axis=-1)
+        R = np.empty((len(yaws), 3, 3))
+        R[:, :, 0] = c * x0 + s * y0
+        R[:, :, 1] = c * y0 - s * x0
+        R[:, :, 2] = z
+        return R
 
     def predict(self, centre: Array, up: Array, yaws: Array) -> tuple[Array, Array, Array]:
         """Per view (left, right) and candidate yaw: silhouette centroid (2, K, 2) and
         covariance (2, K, 2, 2) in rectified pixels, and the projected centre (2, 2)."""
         R = self._rotations(up, yaws)  # (K, 3, 3)
-        tri = np.einsum('kij,tvj->ktvi', R, self._triangles) + centre  # (K, T, 3, 3)
-        normals = np.einsum('kij,tj->kti', R, self._normals)
+        points = self._local @ R.transpose(0, 2, 1) + centre  # (K, V, 3)
         left = self.rig.left
         fx, fy, cx, cy = left.fx, left.fy, left.cx, left.cy
         offsets = np.array([[0.0, 0.0, 0.0], [self.rig.baseline, 0.0, 0.0]])
-        p = tri[None] - offsets[:, None, None, None, :]  # (2, K, T, 3, 3)
-        # front-facing: the outward normal points towards the camera centre
-        front = np.einsum('vkti,kti->vkt', -p[:, :, :, 0, :], normals) > 0.0
+        p = points[None] - offsets[:, None, None, :]  # (2, K, V, 3)
         z = np.maximum(p[..., 2], 1e-6)
-        x = fx * p[..., 0] / z + cx
-        y = fy * p[..., 1] / z + cy
-        # signed triangle moments (shoelace), made positive; the front faces of a convex
-        # solid tile its silhouette without overlap
+        x = (fx * p[..., 0] / z + cx)[..., self._triangles]  # (2, K, T, 3)
+        y = (fy * p[..., 1] / z + cy)[..., self._triangles]
+        # signed triangle moments (shoelace); a triangle counter-clockwise about its outward
+        # normal faces the camera when its image is clockwise (negative area). The front faces
+        # of a convex solid tile its silhouette without overlap.
         x0, x1, x2 = x[..., 0], x[..., 1], x[..., 2]
         y0, y1, y2 = y[..., 0], y[..., 1], y[..., 2]
         a = 0.5 * ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0))
-        w = np.where(front, np.abs(a), 0.0)
+        w = np.where(a < 0.0, -a, 0.0)
         mx = (x0 + x1 + x2) / 3.0
         my = (y0 + y1 + y2) / 3.0
         sxx = (x0 * x0 + x1 * x1 + x2 * x2 + x0 * x1 + x1 * x2 + x2 * x0) / 6.0
@@ -211,12 +206,13 @@ class ShapePrior:
 
     def correct(
         self, centroid_left: Array, centroid_right: Array, cov_left: Array, cov_right: Array,
-        up: Array, iterations: int = 2,
+        up: Array, iterations: int = 2, settle_m: float = 0.002,
     ) -> Array:
         """The solid's centre (3,) in the left rectified frame from the observed rectified
         centroids (2,) and raw-pixel covariances (2, 2) of both views; ``up`` (3,) is world z
         in the left rectified frame. The offsets are predicted at the plain triangulation (and
-        ``iterations - 1`` more times at the corrected centre)."""
+        up to ``iterations - 1`` more times at the corrected centre, while it moves more than
+        ``settle_m``)."""
         uv_left = np.asarray(centroid_left, float)
         uv_right = np.asarray(centroid_right, float)
         centre = self.rig.points_from_rectified(uv_left, uv_right)[0]
@@ -225,5 +221,8 @@ class ShapePrior:
             if k > 0:
                 c, _, projected = self.predict(centre, up, np.array([yaw]))
                 bias = c[:, 0] - projected
+            previous = centre
             centre = self.rig.points_from_rectified(uv_left - bias[0], uv_right - bias[1])[0]
+            if float(np.linalg.norm(centre - previous)) < settle_m:
+                break
         return centre
