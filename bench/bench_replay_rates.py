@@ -35,7 +35,6 @@ RELIABLE_50 = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 INPUTS = ('/stereo/left/image_raw/compressed', '/stereo/right/image_raw/compressed',
           '/stereo/left/camera_info', '/stereo/right/camera_info', '/head/joint_states',
           '/demonstration/index')
-BEHIND = 'falls behind'
 
 
 def replay(graph: RosGraph, bag: Path, rate: float, n_demos: int) -> dict:
@@ -123,19 +122,20 @@ def main() -> int:
         offline = json.loads(graph.run('ts_select', str(args.bag), '--json', check=True).stdout)
         print(f'{args.bag.name}: {pairs} stereo pairs, {n_demos} demonstrations, '
               f'{duration:.1f} s; offline selection {offline["selected"]}')
-        print('| rate | wall s | pairs tracked | behind warnings | demonstrations (frames) | '
-              'selection | worst rel. score diff |')
+        print('| rate | wall s | pairs tracked | skipped / lag warnings | '
+              'demonstrations (frames) | selection | worst rel. score diff |')
         print('|---|---|---|---|---|---|---|')
         for rate in args.rates:
             run = replay(graph, args.bag, rate, n_demos)
             selected, worst = compare(run['got'], offline)
-            warnings = run['logs']['tracker'].count(BEHIND)
+            skipped = run['logs']['tracker'].count('images skipped')
+            lags = run['logs']['tracker'].count('output lags')
             demos = run['logs']['pool'].count('closed:')
             frames = sum(int(m) for m in re.findall(r'closed: (\d+) frames', run['logs']['pool']))
             rejected = run['logs']['pool'].count('rejected')
             print(f'| {rate:g} | {run["wall_s"]:.1f} | {len(set(run["stamps"]))}/{pairs} | '
-                  f'{warnings} | {demos} closed ({frames}), {rejected} rejected | {selected} | '
-                  f'{worst:.2g} |', flush=True)
+                  f'{skipped} / {lags} | {demos} closed ({frames}), {rejected} rejected | '
+                  f'{selected} | {worst:.2g} |', flush=True)
     return 0
 
 

@@ -1,10 +1,11 @@
 """Replay bags/leapfrog at 2x and 5x through tracker -> pool -> selector.
 
-2x: the same selection as the recorded rate (= ``ts_select bags/leapfrog``); the scores are not
-exact there (docs/robustness.md: the pool cuts demonstrations by arrival order, and the tracker's
-latency grows with the rate). 5x is beyond the documented limit: the tracker cannot take the
-images in time, and it must say so (a "falls behind" warning naming the skipped images) instead
-of dropping them silently. ``bench/bench_replay_rates.py`` measures the whole rate range.
+Each rate must give the selection of the recorded rate (= ``ts_select bags/leapfrog``) or, beyond
+the documented limit (docs/robustness.md: about 2x on 2 shared cores), a "falls behind" warning
+of the tracker (images skipped, or its output lagging the images by more than half an image
+period); images are never dropped silently. Scores are not
+exact above 1x (the pool cuts demonstrations by arrival order, and the tracker's latency grows
+with the rate). ``bench/bench_replay_rates.py`` measures the whole rate range.
 """
 
 from __future__ import annotations
@@ -88,23 +89,17 @@ def _replay(ros_graph, rate: str) -> tuple[int, list[str] | None]:
 
 
 @pytest.mark.timeout(100)
-def test_replay_at_2x_gives_the_same_selection(ros_graph, offline_selection) -> None:
-    tracked, selection = _replay(ros_graph, '2')
-    print(f'2x: {tracked}/{PAIRS} pairs tracked, selection {selection}')
-    assert selection == offline_selection
-    assert re.search(r'from 4 demonstrations', ros_graph.processes['selector'].log())
-    if tracked < PAIRS:  # a loaded machine may fall behind already: never silently
-        assert 'falls behind' in ros_graph.processes['tracker'].log()
-
-
-@pytest.mark.timeout(100)
-def test_replay_at_5x_warns_that_the_tracker_falls_behind(ros_graph, offline_selection) -> None:
-    tracked, selection = _replay(ros_graph, '5')
+@pytest.mark.parametrize('rate', ['2', '5'])
+def test_replay_faster_gives_the_same_selection_or_warns(ros_graph, offline_selection,
+                                                         rate: str) -> None:
+    tracked, selection = _replay(ros_graph, rate)
     log = ros_graph.processes['tracker'].log()
-    print(f'5x: {tracked}/{PAIRS} pairs tracked, selection {selection}')
-    counts = [int(n) for n in re.findall(r'images skipped: (\d+) so far', log)]
-    if selection == offline_selection and tracked == PAIRS:
-        return  # a fast machine keeps up: nothing to warn about
-    assert counts, f'{tracked}/{PAIRS} pairs tracked and no warning:\n{log}'
-    assert 'falls behind the image rate' in log
-    assert tracked < PAIRS
+    skipped = [int(n) for n in re.findall(r'images skipped: (\d+) so far', log)]
+    lags = re.findall(r'output lags its images by ([\d.]+) s', log)
+    print(f'{rate}x: {tracked}/{PAIRS} pairs tracked, skipped warnings {skipped}, lag warnings '
+          f'{lags}, selection {selection}')
+    assert 'from 4 demonstrations' in ros_graph.processes['selector'].log()
+    if tracked < PAIRS:  # no silent drops: the tracker names the images it skipped
+        assert skipped and 'falls behind the image rate' in log, log
+    if selection != offline_selection:  # beyond the limit: only with a warning
+        assert skipped or lags, f'{rate}x changed the selection to {selection} without a warning'

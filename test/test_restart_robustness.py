@@ -78,11 +78,11 @@ def worst_difference(scores_msg: DiagnosticArray, selection_msg: String, offline
 
 @pytest.fixture(scope='module')
 def track_bag(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
-    """A leapfrog track bag with 10 s pauses between demonstrations, and its offline result."""
+    """A leapfrog track bag with 14 s pauses between demonstrations, and its offline result."""
     demos = generate_demonstrations(load_scenario('leapfrog'), np.random.default_rng(33),
                                     N_DEMOS, noise_m=0.002)
     bag = write_track_bag(tmp_path_factory.mktemp('restart') / 'leapfrog_tracks', demos,
-                          pause_s=10.0)
+                          pause_s=14.0)
     from ts_bringup.node_harness import RosGraph
 
     graph = RosGraph(log_dir=tmp_path_factory.mktemp('offline'))
@@ -131,7 +131,7 @@ def test_pool_killed_and_restarted_mid_replay_recovers_from_its_state(
     _play(ros_graph, bag, '2')
     ros_graph.wait_log('pool', 'demonstration 1 closed', timeout=60)
     t_kill = time.monotonic()
-    ros_graph.signal('pool', signal.SIGKILL)  # in the (5 s at rate 2) pause after demonstration 1
+    ros_graph.signal('pool', signal.SIGKILL)  # in the (7 s at rate 2) pause after demonstration 1
     assert ros_graph.wait_exit('pool', timeout=5) == -signal.SIGKILL
     ros_graph.start('pool_restarted', 'pool', *pool_args)
     ros_graph.wait_log('pool_restarted', 'reloaded 2 demonstrations', timeout=15)

@@ -94,6 +94,9 @@ class TrackerNode(Node):
         self._last_stamp: dict[str, int] = {}
         self._period: dict[str, int] = {}
         self._skipped: dict[str, int] = {}
+        self._arrival: dict[int, float] = {}  # image stamp (ns) -> wall time of its first view
+        self._rate_ref: tuple[int, float] | None = None
+        self._stamp_rate = 1.0  # image stamp seconds per wall-clock second (replay rate)
         self.frames = 0
 
         self.pub_objects = self.create_publisher(MarkerArray, '/tracker/objects', RELIABLE_50)
@@ -148,6 +151,7 @@ class TrackerNode(Node):
             image = conv.image_to_bgr(msg) if transport == 'raw' else conv.compressed_to_bgr(msg)
             stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
             self.check_skipped(side, stamp_ns)
+            self._arrival.setdefault(stamp_ns, time.monotonic())
             self.publish(self.pipeline.add_image(side, stamp_ns, image))
         except TrackerError as err:
             self.warn(f'image-{side}', f'{side} image dropped: {err}')
@@ -170,12 +174,41 @@ class TrackerNode(Node):
                                         f'{period * 1e-9:.3f} s); the tracker falls behind the '
                                         'image rate, replay slower')
 
+    def check_lag(self, stamp_s: float) -> None:
+        """Warn when the output of a pair lags its images by more than half an image period
+        of stamp time (wall latency times the stamp rate): consumers that cut
+        ``/tracker/objects`` by unstamped topics such as ``/demonstration/index`` then see the
+        frames too late (e.g. a bag replayed faster than the tracker runs)."""
+        now = time.monotonic()
+        stamps = sorted(self._arrival)
+        if self._rate_ref is None:
+            self._rate_ref = (stamps[-1], self._arrival[stamps[-1]])
+        elif self._arrival[stamps[-1]] - self._rate_ref[1] >= 1.0:
+            self._stamp_rate = ((stamps[-1] - self._rate_ref[0]) * 1e-9
+                                / (self._arrival[stamps[-1]] - self._rate_ref[1]))
+            self._rate_ref = (stamps[-1], self._arrival[stamps[-1]])
+        nearest = min(stamps, key=lambda s: abs(s * 1e-9 - stamp_s))
+        arrival = self._arrival[nearest]
+        for old in stamps:  # forget stamps more than 2 s older than this pair
+            if old < nearest - 2_000_000_000:
+                del self._arrival[old]
+        period = min(self._period.values(), default=0) * 1e-9
+        lag = (now - arrival) * self._stamp_rate
+        if period > 0 and lag > period / 2:
+            self.warn('lag', f'output lags its images by {lag:.3f} s of stamp time '
+                             f'({1000 * (now - arrival):.0f} ms wall at {self._stamp_rate:.1f}x), '
+                             f'more than half an image period ({period / 2:.3f} s): the tracker '
+                             'falls behind, /tracker/objects arrive after /demonstration/index '
+                             'changes they belong before; replay slower')
+
     def publish(self, outputs: list[PipelineOutput]) -> None:
         for err in self.pipeline.take_errors():
             self.warn(type(err).__name__, str(err))
         for out in outputs:
             frame = out.frame
             self.frames += 1
+            if self._arrival:
+                self.check_lag(frame.stamp)
             stamp = conv.seconds_to_stamp(frame.stamp)
             self.pub_objects.publish(
                 conv.observations_to_markers(stamp, frame.observations(), 'world', self._colours)
