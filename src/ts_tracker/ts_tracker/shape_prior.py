@@ -93,7 +93,7 @@ class ShapePrior:
             count = max(round(math.degrees(period) / yaw_step_deg), 1)
             self._yaws = np.arange(count) * (period / count)
             step = period / count
-            self._fine = np.linspace(-step, step, 25)  # 0.5 deg for a 6 deg coarse step
+            self._fine = np.linspace(-step, step, 13)  # 1 deg for a 6 deg coarse step
         else:
             self._yaws = np.zeros(1)
             self._fine = np.zeros(1)
