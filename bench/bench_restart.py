@@ -4,7 +4,7 @@
 
 A leapfrog track bag (4 demonstrations, /tracker/objects, no tracker in the loop) is replayed at
 the recorded rate into pool (``state_dir``) and selector. The pool is killed 0.1 s after
-demonstration 1 closed (``between``: the bag has 3 s pauses) or 1.5 s after (``inside``
+it published demonstration 1 (``between``: the bag has 3 s pauses) or 1.5 s after (``inside``
 demonstration 2: 1 s pauses), and restarted at once. Prints the time from the kill to the
 re-published pool, the frames per demonstration the pool ended with, and the selection and worst
 relative score difference against ``ts_select --json`` on the same bag. Asserts nothing.
@@ -85,7 +85,7 @@ def run(tmp: Path, case: str, delay_s: float, pause_s: float, seed: int) -> str:
         graph.wait_log('selector', 'selector ready')
         graph.start('play', 'bag_play', str(bag), '--wait-for-subscribers', '/tracker/objects',
                     '/demonstration/index')
-        graph.wait_log('pool', 'demonstration 1 closed', timeout=60)
+        graph.wait_log('pool', 'pool published: 2 demonstrations', timeout=60)
         time.sleep(delay_s)
         t_kill = time.monotonic()
         graph.signal('pool', signal.SIGKILL)

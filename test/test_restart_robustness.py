@@ -129,7 +129,8 @@ def test_pool_killed_and_restarted_mid_replay_recovers_from_its_state(
     ros_graph.wait_log('pool', 'reloaded 0 demonstrations')
     ros_graph.wait_log('selector', 'selector ready')
     _play(ros_graph, bag, '2')
-    ros_graph.wait_log('pool', 'demonstration 1 closed', timeout=60)
+    # demonstration 1 is on disk once the pool is published with it
+    ros_graph.wait_log('pool', 'pool published: 2 demonstrations', timeout=60)
     t_kill = time.monotonic()
     ros_graph.signal('pool', signal.SIGKILL)  # in the (7 s at rate 2) pause after demonstration 1
     assert ros_graph.wait_exit('pool', timeout=5) == -signal.SIGKILL
