@@ -7,8 +7,10 @@ searches and their times, then the agreement and the speed-up (sum of exhaustive
 of heuristic time, wall clock and process CPU time), plus the GMM+BIC time for 10
 demonstrations x 200 samples x 7 dimensions.
 
-    .venv/bin/python bench/bench_bic.py [--seeds 6] [--lasa-samples 200] [--n-init 1]
-        [--decimation D --proxy-iter I --window W --margin M]
+    OMP_NUM_THREADS=1 .venv/bin/python bench/bench_bic.py [--seeds 6] [--lasa-samples 200]
+        [--n-init 5] [--decimation D --proxy-iter I --patience P --prune-bic B]
+
+Both searches use the same fits: at each K the most likely of the k-means seeds 0..n_init-1.
 """
 
 from __future__ import annotations
@@ -111,10 +113,11 @@ def timing_10x200x7() -> None:
     times = []
     for _ in range(5):
         w0 = time.perf_counter()
-        mv = learn_movement(LearningInput(t, Y, dims, specs), n_init=N_INIT)
+        mv = learn_movement(LearningInput(t, Y, dims, specs))  # product default n_init
         times.append(time.perf_counter() - w0)
-    print(f'== GMM + BIC (fast) + GMR, {Y.shape[0]} demos x {Y.shape[1]} samples x {Y.shape[2]} '
-          f'dims: median {np.median(times):.3f} s, min {np.min(times):.3f} s '
+    print(f'== GMM + BIC (fast, learn_movement defaults) + GMR, {Y.shape[0]} demos x '
+          f'{Y.shape[1]} samples x {Y.shape[2]} dims: median {np.median(times):.3f} s, '
+          f'min {np.min(times):.3f} s '
           f'(K={mv.order.n_components})')
 
 
@@ -122,14 +125,19 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument('--seeds', type=int, default=6)
     p.add_argument('--lasa-samples', type=int, default=200)
-    p.add_argument('--n-init', type=int, default=1, help='EM restarts of every fit (both)')
+    p.add_argument('--n-init', type=int, default=5, help='EM restarts of every fit (both)')
     p.add_argument('--decimation', type=int, default=None)
     p.add_argument('--proxy-iter', type=int, default=None)
-    p.add_argument('--window', type=int, default=None)
-    p.add_argument('--margin', type=float, default=None)
+    p.add_argument('--patience', type=int, default=None)
+    p.add_argument('--prune-bic', type=float, default=None)
+    p.add_argument('--skip-timing', action='store_true', help='no 10 x 200 x 7 timing')
+    p.add_argument('--only-timing', action='store_true', help='only the 10 x 200 x 7 timing')
     args = p.parse_args()
+    if args.only_timing:
+        timing_10x200x7()
+        return
     p_fast = {'decimation': args.decimation, 'proxy_iter': args.proxy_iter,
-              'window': args.window, 'margin': args.margin}
+              'patience': args.patience, 'prune_bic': args.prune_bic}
     FAST.update({k: v for k, v in p_fast.items() if v is not None})
     global N_INIT
     N_INIT = args.n_init
@@ -139,7 +147,8 @@ def main() -> None:
     la = run(lasa_cases(args.lasa_samples), 'LASA')
     tot = s['agree'] + la['agree'], s['n'] + la['n']
     print(f'== all: same K in {tot[0]}/{tot[1]} ({100 * tot[0] / tot[1]:.0f} %)')
-    timing_10x200x7()
+    if not args.skip_timing:
+        timing_10x200x7()
     print(f'# load average at end: {os.getloadavg()[0]:.2f}')
 
 

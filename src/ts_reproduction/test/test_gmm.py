@@ -53,6 +53,25 @@ def test_bic_orders_agree_on_clear_data() -> None:
     assert len(ex.bic) == 8
 
 
+def test_fast_search_reuses_the_exhaustive_fits() -> None:
+    # Same seeds in both searches: every K the heuristic fits is the exhaustive fit at that K,
+    # and the descent from the proxy minimum fits only a few K.
+    rng = np.random.default_rng(3)
+    X = _clusters(rng, [[0, 0], [1, 0], [0, 1], [1, 1], [2, 0]], n=80)
+    ex = select_order_exhaustive(X, k_max=10, n_init=3)
+    fast = select_order_fast(X, k_max=10, n_init=3)
+    assert fast.n_components == ex.n_components == 5
+    for k, value in fast.bic.items():
+        assert value == pytest.approx(ex.bic[k], rel=1e-12)
+    assert len(fast.bic) < len(ex.bic)
+    assert np.allclose(fast.model.means, ex.model.means)
+
+
+def test_fast_search_rejects_bad_patience() -> None:
+    with pytest.raises(InputError, match='patience'):
+        select_order_fast(np.random.default_rng(0).normal(size=(50, 2)), patience=0)
+
+
 def test_bic_formula() -> None:
     rng = np.random.default_rng(2)
     X = rng.normal(size=(200, 2))

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import time
 import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -23,6 +24,8 @@ from ts_reproduction.errors import InputError, InsufficientDataError, SingularCo
 DEFAULT_REG_COVAR = 1e-6
 DEFAULT_K_MAX = 15
 DEFAULT_N_INIT = 1
+# BIC units (2 x log-likelihood ratio): far beyond 'very strong evidence' (Kass & Raftery: 10)
+DEFAULT_PRUNE_BIC = 400.0
 
 
 @dataclass(frozen=True)
@@ -81,13 +84,13 @@ def _scaling(X: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.fl
 
 
 def _fit_scaled(Z: NDArray[np.float64], n_components: int, reg_covar: float, seed: int,
-                max_iter: int = 100, n_init: int = 1) -> GaussianMixture:
+                max_iter: int = 100) -> GaussianMixture:
     # small matrices: one BLAS/OpenMP thread is faster and immune to oversubscription
     with warnings.catch_warnings(), threadpool_limits(limits=1):
         warnings.simplefilter('ignore', ConvergenceWarning)
         gm = GaussianMixture(n_components=n_components, covariance_type='full',
                              reg_covar=reg_covar, init_params='kmeans', random_state=seed,
-                             max_iter=max_iter, n_init=n_init)
+                             max_iter=max_iter)
         try:
             gm.fit(Z)
         except ValueError as err:
@@ -95,6 +98,26 @@ def _fit_scaled(Z: NDArray[np.float64], n_components: int, reg_covar: float, see
                 f'EM with K={n_components} produced a singular covariance ({err}); '
                 f'increase reg_covar (now {reg_covar:g}) or use fewer components') from err
     return gm
+
+
+def _restarts(Z: NDArray[np.float64], n_components: int, reg_covar: float, seed: int,
+              n_init: int) -> Iterator[tuple[GaussianMixture, float]]:
+    """EM from the k-means inits with seeds ``seed .. seed + n_init - 1``, one at a time.
+
+    Yields each fit with its total log-likelihood on Z. Every search uses the same seeds, so a
+    fit at a given K is the same model whichever search asks for it.
+    """
+    if n_init < 1:
+        raise InputError(f'n_init must be >= 1, got {n_init}')
+    for i in range(n_init):
+        gm = _fit_scaled(Z, n_components, reg_covar, seed + i)
+        yield gm, float(gm.score(Z)) * Z.shape[0]
+
+
+def _best_fit(Z: NDArray[np.float64], n_components: int, reg_covar: float, seed: int,
+              n_init: int) -> GaussianMixture:
+    """The restart with the highest likelihood (the well-defined fit at one K)."""
+    return max(_restarts(Z, n_components, reg_covar, seed, n_init), key=lambda r: r[1])[0]
 
 
 def _unscale(gm: GaussianMixture, offset: NDArray[np.float64], scale: NDArray[np.float64],
@@ -114,7 +137,8 @@ def fit_gmm(data: NDArray[np.float64], n_components: int, reg_covar: float = DEF
 
     data: (N, D) samples (for a time-indexed model column 0 is time). The data are standardised
     per column before EM (``reg_covar`` acts on the standardised scale) and the result is mapped
-    back, so the model is in the units of ``data``.
+    back, so the model is in the units of ``data``. With ``n_init`` > 1 the k-means seeds
+    ``seed .. seed + n_init - 1`` are tried and the most likely fit is kept.
     """
     X = _check_data(data)
     if n_components < 1:
@@ -125,8 +149,7 @@ def fit_gmm(data: NDArray[np.float64], n_components: int, reg_covar: float = DEF
             'use fewer components or more demonstrations')
     offset, scale = _scaling(X)
     Z = (X - offset) / scale
-    return _unscale(_fit_scaled(Z, n_components, reg_covar, seed, n_init=n_init), offset,
-                    scale, Z)
+    return _unscale(_best_fit(Z, n_components, reg_covar, seed, n_init), offset, scale, Z)
 
 
 def _k_range(n_samples: int, k_max: int) -> int:
@@ -138,7 +161,10 @@ def _k_range(n_samples: int, k_max: int) -> int:
 def select_order_exhaustive(data: NDArray[np.float64], k_max: int = DEFAULT_K_MAX,
                             reg_covar: float = DEFAULT_REG_COVAR,
                             seed: int = 0, n_init: int = DEFAULT_N_INIT) -> ModelOrderResult:
-    """Reference: fit every K = 1..k_max on the full data and keep the minimum BIC."""
+    """Reference: fit every K = 1..k_max on the full data and keep the minimum BIC.
+
+    The fit at each K is the most likely of the ``n_init`` k-means seeds ``seed ..``.
+    """
     started = time.perf_counter()
     X = _check_data(data)
     k_top = _k_range(X.shape[0], k_max)
@@ -147,7 +173,7 @@ def select_order_exhaustive(data: NDArray[np.float64], k_max: int = DEFAULT_K_MA
     bic: dict[int, float] = {}
     best: GaussianMixtureModel | None = None
     for k in range(1, k_top + 1):
-        model = _unscale(_fit_scaled(Z, k, reg_covar, seed, n_init=n_init), offset, scale, Z)
+        model = _unscale(_best_fit(Z, k, reg_covar, seed, n_init), offset, scale, Z)
         bic[k] = model.bic
         if best is None or model.bic < best.bic:
             best = model
@@ -157,49 +183,65 @@ def select_order_exhaustive(data: NDArray[np.float64], k_max: int = DEFAULT_K_MA
 
 def select_order_fast(data: NDArray[np.float64], k_max: int = DEFAULT_K_MAX,
                       reg_covar: float = DEFAULT_REG_COVAR, seed: int = 0,
-                      decimation: int = 1, window: int = 1,
-                      proxy_iter: int = 20, n_init: int = DEFAULT_N_INIT,
-                      margin: float = 0.06) -> ModelOrderResult:
+                      decimation: int | None = None, proxy_iter: int = 20,
+                      n_init: int = DEFAULT_N_INIT, patience: int = 1,
+                      prune_bic: float = DEFAULT_PRUNE_BIC) -> ModelOrderResult:
     """Fast BIC heuristic for the number of components.
 
-    1. Proxy sweep: for K = 1..k_max fit EM (at most ``proxy_iter`` iterations) on every
-       ``decimation``-th sample only, and score each proxy model by its BIC on the FULL data
-       (one E-step, cheap). Because the likelihood is evaluated on all N samples, the proxy BIC
-       estimates the full-data BIC curve instead of the (lower-order) curve of a small data set.
-    2. Refinement: fit the full data, exactly as the exhaustive search does, only for the
-       K within ``window`` of the proxy minimum whose proxy BIC is within ``margin`` (a
-       fraction of the proxy curve's range) of the minimum, and return the best of those.
+    1. Proxy sweep (bracketing): nested models for K = 1..k_max grown by splitting the widest
+       component, warm-started EM of at most ``proxy_iter`` iterations on every
+       ``decimation``-th sample (default: about 350 samples), each scored by its BIC on the FULL
+       data. Its minimum K_p brackets the exhaustive minimum.
+    2. Exact local descent: the exhaustive search's own fits (same data, same seeds, best of
+       ``n_init`` restarts) at K_p, then at K_p - 1, K_p - 2, ... and K_p + 1, ... while the
+       BIC improves, stopping in each direction after ``patience`` consecutive K without
+       improvement. A restart sequence at a neighbouring K stops early once its best BIC so far
+       is more than ``prune_bic`` above the incumbent (that K is then taken as no improvement).
 
-    Time-indexed demonstrations are strongly oversampled, so the decimated set keeps the shape of
-    the data; the refinement makes the chosen model identical to the exhaustive one whenever the
-    exhaustive minimum lies within the window.
+    Every model this search returns is the exhaustive search's model at that K, so both agree
+    whenever the exhaustive minimum is reached by the descent.
     """
     started = time.perf_counter()
     X = _check_data(data)
     n = X.shape[0]
     k_top = _k_range(n, k_max)
+    if patience < 1:
+        raise InputError(f'patience must be >= 1, got {patience}')
     offset, scale = _scaling(X)
     Z = (X - offset) / scale
-    step = max(1, int(decimation))
-    Zs = Z[::step]
-    proxy = _proxy_bic_curve(Z, Zs, k_top, reg_covar, seed, proxy_iter)
-    if window < 0:
-        k_best = min(proxy, key=proxy.__getitem__)
-        return ModelOrderResult(k_best, proxy, time.perf_counter() - started,
-                                fit_gmm(data, k_best, reg_covar, seed, n_init))
+    step = max(1, n // 350) if decimation is None else max(1, int(decimation))
+    proxy = _proxy_bic_curve(Z, Z[::step], k_top, reg_covar, seed, proxy_iter)
     k_proxy = min(proxy, key=proxy.__getitem__)
-    span = max(proxy.values()) - proxy[k_proxy]
-    candidates = [k for k in range(max(1, k_proxy - window), min(k_top, k_proxy + window) + 1)
-                  if k in proxy and proxy[k] - proxy[k_proxy] <= margin * span]
     bic: dict[int, float] = {}
-    best: GaussianMixtureModel | None = None
-    for k in candidates:
-        model = _unscale(_fit_scaled(Z, k, reg_covar, seed, n_init=n_init), offset, scale, Z)
-        bic[k] = model.bic
-        if best is None or model.bic < best.bic:
-            best = model
-    assert best is not None
-    return ModelOrderResult(best.n_components, bic, time.perf_counter() - started, best)
+    models: dict[int, GaussianMixtureModel] = {}
+    log_jacobian = n * float(np.sum(np.log(scale)))  # BIC in the units of data, as _unscale
+
+    def evaluate(k: int, incumbent: float) -> float:
+        best_gm, best_ll = None, -np.inf
+        for gm, ll in _restarts(Z, k, reg_covar, seed, n_init):
+            if ll > best_ll:
+                best_gm, best_ll = gm, ll
+            value = -2.0 * (best_ll - log_jacobian) + n_parameters(k, Z.shape[1]) * np.log(n)
+            if value - incumbent > prune_bic:
+                return np.inf  # clearly worse: the remaining restarts are skipped
+        model = _unscale(best_gm, offset, scale, Z)
+        bic[k], models[k] = model.bic, model
+        return model.bic
+
+    k_best = k_proxy
+    best_bic = evaluate(k_proxy, np.inf)
+    for direction in (-1, 1):
+        k, misses = k_proxy, 0
+        while misses < patience:
+            k += direction
+            if k < 1 or k > k_top:
+                break
+            value = evaluate(k, best_bic)
+            if value < best_bic:
+                k_best, best_bic, misses = k, value, 0
+            else:
+                misses += 1
+    return ModelOrderResult(k_best, bic, time.perf_counter() - started, models[k_best])
 
 
 def _split_largest(gm: GaussianMixture) -> tuple[NDArray[np.float64], NDArray[np.float64],
