@@ -112,7 +112,11 @@ outputs=(/tracker/objects /attention/salient_object /attention/saliency /head_co
 progress "starting ${#nodes[@]} nodes and the recorder"
 ts_start recorder bag_record -o "$work/bag" --topics "${outputs[@]}"
 for node in "${nodes[@]}"; do
-  ts_start "$node" "$node" --ros-args --params-file "$(config_of "$node")"
+  extra=()
+  # The pool keeps its closed demonstrations in the run's folder, so a pool restarted during
+  # the run gets them back (docs/robustness.md).
+  [ "$node" = pool ] && extra=(-p "state_dir:=$work/pool_state")
+  ts_start "$node" "$node" --ros-args --params-file "$(config_of "$node")" "${extra[@]}"
 done
 ts_wait_log recorder "recording to" 20
 node_args=(); for node in "${nodes[@]}"; do node_args+=(--node "$node"); done
