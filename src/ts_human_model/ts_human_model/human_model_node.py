@@ -78,15 +78,40 @@ class HumanModelNode(Node):
             QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
         # the index first: when both are ready the executor takes them in creation order, and a
         # bag logs an index change before the marker frame of the same instant
-        self.create_subscription(Int32, '/demonstration/index', self.on_index, latched)
-        self.create_subscription(MarkerArray, '/mocap/markers', self.on_markers,
-                                 QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
+        self.create_subscription(Int32, '/demonstration/index', self._on_index_message, latched)
+        # a deep queue (10 s at 100 Hz): a busy machine delays frames instead of dropping them
+        self._markers = self.create_subscription(
+            MarkerArray, '/mocap/markers', self.on_markers,
+            QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
         self._hand_data = self.pipeline.model.model.createData()
         self._index: int | None = None
         self.frames = 0
         self.get_logger().info(
             f'human_model ready: {len(model.joint_names)} joints, marker map '
             f'{self.pipeline.marker_map.name} ({len(self.pipeline.marker_map.markers)} markers)')
+
+    def _drain_markers(self, before_ns: int | None) -> list[MarkerArray]:
+        """Process the marker frames already received that were sent before ``before_ns`` (the
+        index change's source time stamp; None: all): a busy node lags behind its queue, and
+        those frames belong to the previous segment. Returns the later ones, unprocessed."""
+        sub, later = self._markers, []
+        while True:
+            with sub.handle:
+                taken = sub.handle.take_message(sub.msg_type, sub.raw)
+            if taken is None:
+                return later
+            msg, info = taken
+            sent = _source_ns(info)
+            if before_ns is not None and sent is not None and sent >= before_ns:
+                later.append(msg)
+            else:
+                self.on_markers(msg)
+
+    def _on_index_message(self, msg: Int32, info: object) -> None:
+        later = self._drain_markers(_source_ns(info))
+        self.on_index(msg)
+        for frame in later:
+            self.on_markers(frame)
 
     def on_index(self, msg: Int32) -> None:
         self._index = int(msg.data)
@@ -114,6 +139,13 @@ class HumanModelNode(Node):
                                                         data=self._hand_data)
             self.hands_pub.publish(observations_to_markers(
                 t, {name: (positions[name][0], orientations[name][0]) for name in positions}))
+
+
+def _source_ns(info: object) -> int | None:
+    """The publisher's send time stamp (ns) of a taken message's info, None if absent."""
+    value = info.get('source_timestamp') if isinstance(info, dict) else getattr(
+        info, 'source_timestamp', None)
+    return int(value) if value else None
 
 
 def main(args: list[str] | None = None) -> None:

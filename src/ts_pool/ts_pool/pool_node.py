@@ -34,9 +34,9 @@ def latched(depth: int) -> QoSProfile:
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
-RELIABLE_50 = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=50,
-                         reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.VOLATILE)
+RELIABLE_1000 = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                           reliability=ReliabilityPolicy.RELIABLE,
+                           durability=DurabilityPolicy.VOLATILE)
 
 
 class PoolNode(Node):
@@ -73,8 +73,8 @@ class PoolNode(Node):
             'object_topics', ['/tracker/objects', '/human_model/hands'],
             'topics with object observations in the /tracker/objects layout (MarkerArray, ns = '
             'object name): the tracker\'s objects and the human model\'s hands') if t]
-        for topic in dict.fromkeys(topics):
-            self.create_subscription(MarkerArray, topic, self._on_objects, RELIABLE_50)
+        for topic in dict.fromkeys(topics):  # deep: frames keep coming while the pool is built
+            self.create_subscription(MarkerArray, topic, self._on_objects, RELIABLE_1000)
         self.create_subscription(String, '/attention/salient_object', self._on_salient,
                                  latched(1))
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))

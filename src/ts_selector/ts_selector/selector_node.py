@@ -95,8 +95,9 @@ class SelectorNode(Node):
                                  self._on_trajectory, latched(100))
         self.create_subscription(String, '/task_space_pool/description', self._on_description,
                                  latched(1))
+        # deep (10 s at 100 Hz): costs keep arriving while a selection runs
         self.create_subscription(DiagnosticArray, '/human_model/costs', self._on_costs,
-                                 QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
+                                 QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
         self.get_logger().info('selector ready')
 

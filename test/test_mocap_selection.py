@@ -1,0 +1,145 @@
+"""Mocap bags through the selector (paper V-C): ``ts_select`` on ``bags/figure8`` keeps the
+moving right hand's space and, by the kinetic criterion, the left hand's held position; the live
+graph (bag_play -> human_model -> pool, selector) selects the same."""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+
+from ts_bringup.node_harness import in_process_ros
+from ts_selector.conversions import scores_from_message, selection_from_message
+from ts_selector.offline import inputs_from_bags, select_from_bags
+from ts_selector.selection import default_criteria, select
+
+BAG = Path(__file__).resolve().parents[1] / 'bags' / 'figure8'
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# ts_sim.mocap_teacher: the left arm's still phases within each 19 s demonstration (s from start)
+PHASE_I = (0.0, 4.0)
+PHASES_II_IV = ((5.0, 9.0), (10.0, 14.0), (15.0, 19.0))
+
+
+@pytest.fixture(scope='module')
+def offline():
+    demos, traces = inputs_from_bags([BAG])
+    pool, result = select_from_bags([BAG])
+    return demos, traces, pool, result
+
+
+def _spaces(result) -> dict:
+    return {s.name: s for s in result.spaces}
+
+
+def test_figure8_offline_selects_right_hand_motion_and_left_hand_hold(offline) -> None:
+    demos, traces, pool, result = offline
+    assert sorted(pool.objects) == ['left_hand', 'right_hand']
+    assert all(d.salient is None for d in demos) and sorted(traces) == [0, 1]
+    assert result.criteria == ['variance', 'attention', 'kinetic']
+    spaces = _spaces(result)
+    # the right hand draws the 8 all the time: the kinetic criterion has no opinion on it
+    right = [n for n in result.selected if n.endswith('[right_hand]')]
+    assert 'A.3[right_hand]' in right
+    assert all(math.isnan(spaces[n].scores['kinetic']) for n in spaces if 'left' not in n)
+    # the left arm is held still, mostly in effortful postures (II-IV): important
+    left_position = [n for n in result.selected if n in ('A.1[left_hand]', 'A.3[left_hand]')]
+    assert len(left_position) == 1
+    kinetic = spaces[left_position[0]].scores['kinetic']
+    assert kinetic > 0.9
+    assert spaces[left_position[0]].scores['variance'] < 0.6  # variance alone would drop it
+    # without the kinetic criterion the left hand's position is not kept
+    plain = select(pool, default_criteria())
+    assert not {'A.1[left_hand]', 'A.3[left_hand]'} & set(plain.selected)
+    assert 'A.3[right_hand]' in plain.selected
+
+
+def test_figure8_kinetic_phases(offline) -> None:
+    # phase I (resting at the side) is comfortable, phases II-IV are effortful (Fig. 5)
+    from ts_human_model.kinetic_criterion import KineticCriterion
+
+    _, traces, _, _ = offline
+    crit = KineticCriterion(traces)
+    for trace in traces.values():
+        t = trace.times - trace.times[0]
+
+        def still_cost(lo: float, hi: float, trace=trace, t=t) -> float:
+            window = (t >= lo + 0.5) & (t <= hi - 0.5) & trace.static['left']
+            assert window.sum() > 100
+            return float(np.mean(trace.combined['left'][window]))
+
+        assert crit.importance(still_cost(*PHASE_I)) < 0.5
+        for phase in PHASES_II_IV:
+            assert crit.importance(still_cost(*phase)) > 0.5
+
+
+def _latest(env: dict[str, str], timeout: float = 20.0) -> tuple[DiagnosticArray, String]:
+    in_process_ros(env)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node('mocap_selection_probe', context=ctx)
+    got: dict[str, object] = {}
+    node.create_subscription(DiagnosticArray, '/task_space_selector/scores',
+                             lambda m: got.__setitem__('scores', m), LATCHED)
+    node.create_subscription(String, '/task_space_selector/selection',
+                             lambda m: got.__setitem__('selection', m), LATCHED)
+    executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    executor.add_node(node)
+    deadline = time.monotonic() + timeout
+    try:
+        while time.monotonic() < deadline and len(got) < 2:
+            executor.spin_once(timeout_sec=0.1)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    assert len(got) == 2, f'received only {sorted(got)}'
+    return got['scores'], got['selection']  # type: ignore[return-value]
+
+
+@pytest.mark.timeout(240)
+def test_figure8_live_equals_offline(ros_graph) -> None:
+    offline = json.loads(ros_graph.run('ts_select', str(BAG), '--json', check=True,
+                                       timeout=120.0).stdout)
+    ros_graph.start('human_model', 'human_model')
+    ros_graph.start('pool', 'pool')
+    ros_graph.start('selector', 'selector')
+    for name in ('human_model', 'pool', 'selector'):
+        ros_graph.wait_log(name, 'ready', timeout=60.0)
+    # bag_play waits for its own subscribers only: let the hands and costs connections form too
+    for topic in ('/human_model/hands', '/human_model/costs'):
+        ros_graph.run('ts_graph_wait', '--topic', topic, '--timeout', '30', check=True,
+                      timeout=40.0)
+    time.sleep(3.0)
+    play = ros_graph.run('bag_play', str(BAG), '--wait-for-subscribers', '/mocap/markers',
+                         '/demonstration/index', timeout=120.0)
+    assert play.returncode == 0, play.stderr
+    ros_graph.wait_log('selector', 'from 2 demonstrations', timeout=30.0)
+    time.sleep(2.0)  # a late cost trace re-runs the selection: take the last one
+    scores_msg, selection_msg = _latest(ros_graph.env)
+    logs = '\n'.join(ros_graph.processes[n].log() for n in ('pool', 'selector'))
+    # the same task spaces; their order is the rank, which near-equal scores may swap: live
+    # segments hands and costs by the index as they arrive, and a frame at an index change can
+    # land on either side (docs/selector.md, known limits)
+    assert sorted(selection_from_message(selection_msg)) == sorted(offline['selected']), logs
+    live = scores_from_message(scores_msg)
+    worst = 0.0
+    for entry in offline['task_spaces']:
+        got = live[entry['name']]
+        assert got['selected'] == entry['selected']
+        for key, value in [*entry['scores'].items(), ('score', entry['score'])]:
+            if value is None:
+                assert math.isnan(got[key])
+                continue
+            worst = max(worst, abs(got[key] - value) / max(abs(value), 1e-12))
+    print(f'figure8 live vs offline: worst relative score difference {worst:.3g}')
+    # measured 8.7e-10 when every frame lands in its demonstration (costs travel as 6
+    # significant digits); 2.4e-3 in a loaded run; a lost boundary frame costs a few per cent
+    assert worst <= 0.02, worst
