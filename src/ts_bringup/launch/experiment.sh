@@ -125,7 +125,10 @@ progress "graph up: ${nodes[*]} (domain $ROS_DOMAIN_ID); replaying $(basename "$
 
 # The watcher listens from before the replay (the reproduction's trajectory is not latched) and
 # counts quiet time from the end of the replay on.
-settle=(/task_space_pool/description /task_space_selector/scores /reproduction/joint_trajectory)
+settle=(/task_space_pool/description /task_space_selector/scores)
+# The reproduction works on objects; with mocap markers only (hand task spaces) it has no
+# scene to reproduce in, so the run does not wait for it.
+[ "${nodes[0]}" = tracker ] || has /tracker/objects && settle+=(/reproduction/joint_trajectory)
 ts_start settle ts_graph_wait --settle "${settle[@]}" --quiet 2.0 --after "$TS_LOG_DIR/played" \
   --within 20 --timeout 600
 first_input="${inputs[0]}"
