@@ -14,7 +14,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
-from ts_bringup.node_harness import in_process_ros
+from ts_bringup.node_harness import in_process_ros, latched_messages
 from ts_selector.conversions import scores_from_message, selection_from_message
 from ts_selector.track_bags import write_track_bag
 from ts_sim.scenario import load_scenario
@@ -25,25 +25,9 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 
 
 def _latest(env: dict[str, str], timeout: float = 20.0) -> tuple[DiagnosticArray, String]:
-    in_process_ros(env)
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    node = rclpy.create_node('selector_probe', context=ctx)
-    got: dict[str, object] = {}
-    node.create_subscription(DiagnosticArray, '/task_space_selector/scores',
-                             lambda m: got.__setitem__('scores', m), LATCHED)
-    node.create_subscription(String, '/task_space_selector/selection',
-                             lambda m: got.__setitem__('selection', m), LATCHED)
-    executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
-    executor.add_node(node)
-    deadline = time.monotonic() + timeout
-    try:
-        while time.monotonic() < deadline and len(got) < 2:
-            executor.spin_once(timeout_sec=0.1)
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
-    assert len(got) == 2, f'received only {sorted(got)}'
+    got = latched_messages(env, {'scores': ('/task_space_selector/scores', DiagnosticArray),
+                                 'selection': ('/task_space_selector/selection', String)},
+                           timeout)
     return got['scores'], got['selection']  # type: ignore[return-value]
 
 

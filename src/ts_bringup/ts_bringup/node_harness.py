@@ -204,3 +204,35 @@ def in_process_ros(env: dict[str, str]) -> Sequence[str]:
     for key in keys:
         os.environ[key] = env[key]
     return keys
+
+
+def latched_messages(env: dict[str, str], topics: dict[str, tuple[str, type]],
+                     timeout: float = 20.0) -> dict[str, object]:
+    """The latest latched message of each ``name: (topic, message class)``, as a late joiner
+    gets them (reliable, transient local), from an in-process rclpy context of its own."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    in_process_ros(env)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node('latched_probe', context=ctx)
+    got: dict[str, object] = {}
+    for name, (topic, cls) in topics.items():
+        node.create_subscription(cls, topic, lambda m, name=name: got.__setitem__(name, m),
+                                 latched)
+    executor = SingleThreadedExecutor(context=ctx)
+    executor.add_node(node)
+    deadline = time.monotonic() + timeout
+    try:
+        while time.monotonic() < deadline and len(got) < len(topics):
+            executor.spin_once(timeout_sec=0.1)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    missing = sorted(set(topics) - set(got))
+    assert not missing, f'no latched message on {[topics[m][0] for m in missing]}'
+    return got
