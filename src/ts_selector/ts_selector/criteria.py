@@ -122,6 +122,53 @@ def trimmed_rms(step_cost: NDArray[np.float64], dims: int, trim_fraction: float)
     return float(np.sqrt(np.mean(c[:keep]) / dims))
 
 
+def trimmed_rms_many(step_cost: NDArray[np.float64], bounds: NDArray[np.intp], dims: int,
+                     trim_fraction: float) -> NDArray[np.float64]:
+    """:func:`trimmed_rms` of every path of a :class:`dtw.PairBatch` (``step_cost[bounds[p]:
+    bounds[p + 1]]`` for pair p), bit-identical: one row-wise sort of all of them (padded with
+    +inf), then the kept prefix of every row."""
+    L = np.diff(bounds)
+    if len(L) == 0:
+        return np.zeros(0)
+    keep = np.maximum(1, np.ceil((1.0 - trim_fraction) * L).astype(np.intp))
+    c = np.full((len(L), int(L.max())), np.inf)
+    c[np.repeat(np.arange(len(L)), L),
+      np.arange(int(L.sum())) - np.repeat(bounds[:-1] - bounds[0], L)] = \
+        step_cost[bounds[0]:bounds[-1]]
+    c.sort(axis=1)
+    sums = np.array([c[p, :k].sum() for p, k in enumerate(keep.tolist())])
+    return np.sqrt(sums / keep / dims)
+
+
+def pairwise_dtw(series: dict[str, list[NDArray[np.float64]]], backend: str = 'dtaidistance',
+                 ) -> dict[str, dtw.PairBatch]:
+    """The variance criterion's DTW step: every pair j < k of demonstrations in every task
+    space (``series``: name -> the J demonstrations' (n_j, D_i) trajectories), one
+    :func:`dtw.all_pairs` batch per dimensionality. Returns name -> its J (J-1) / 2 pairs in
+    the order (0,1), (0,2), ..., (J-2,J-1).
+
+    Task spaces whose trajectories are bit-identical in every demonstration (a role-based
+    space and the named space its roles resolve to in every demonstration, e.g.
+    ``A.1[salient]`` and ``A.1[red]`` when red is always the salient object) share one
+    computation: identical input, identical result."""
+    first: dict[tuple[tuple[tuple[int, ...], ...], bytes], str] = {}
+    same_as: dict[str, str] = {}
+    for name, trajectories in series.items():
+        key = (tuple(t.shape for t in trajectories),
+               b''.join(np.ascontiguousarray(t).tobytes() for t in trajectories))
+        same_as[name] = first.setdefault(key, name)
+    out: dict[str, dtw.PairBatch] = {}
+    by_dim: dict[int, list[str]] = {}
+    for name in first.values():
+        by_dim.setdefault(series[name][0].shape[1], []).append(name)
+    for names in by_dim.values():
+        batch = dtw.all_pairs([series[n] for n in names], backend)
+        per = len(batch) // len(names)
+        for q, name in enumerate(names):
+            out[name] = batch.part(q * per, (q + 1) * per)
+    return {name: out[same_as[name]] for name in series}
+
+
 def eq7(sigma: NDArray[np.float64], w_max: float | NDArray[np.float64],
         sigma_max: float | NDArray[np.float64]) -> NDArray[np.float64]:
     """Eq. 7: w_max - w_max / sigma_max * sigma for sigma < sigma_max, else 0."""
@@ -147,21 +194,17 @@ class VarianceCriterion:
             series[space.name] = [t * scale for t in pool.trajectories(space.name)]
             context.motion[space.name] = max(
                 motion_extent(s, cfg.motion_window) for s in series[space.name])
-        # one DTW batch per dimensionality: all pairs of all task spaces with that many dims
-        by_dim: dict[int, list[str]] = {}
-        for space in pool.task_spaces:
-            by_dim.setdefault(len(space.dims), []).append(space.name)
+        results = pairwise_dtw(series, cfg.dtw_backend)
+        rows, cols = np.triu_indices(J, 1)  # the pair order (0,1), (0,2), ... of pairwise_dtw
         d: dict[str, float] = {}
-        for dims, names in by_dim.items():
-            batch = [(series[n][j], series[n][k]) for n in names for j, k in keys]
-            results = dtw.run(batch, cfg.dtw_backend)
-            for q, name in enumerate(names):
-                delta = np.zeros((J, J))
-                for p, (j, k) in enumerate(keys):
-                    r = results[q * len(keys) + p]
-                    delta[j, k] = delta[k, j] = trimmed_rms(r.step_cost, dims, cfg.trim_fraction)
-                context.pair_distances[name] = delta
-                d[name] = float(np.mean(delta[np.triu_indices(J, 1)])) if keys else 0.0
+        for space in pool.task_spaces:
+            delta = np.zeros((J, J))
+            batch = results[space.name]
+            delta[rows, cols] = trimmed_rms_many(batch.step_cost, batch.bounds,
+                                                 len(space.dims), cfg.trim_fraction)
+            delta[cols, rows] = delta[rows, cols]
+            context.pair_distances[space.name] = delta
+            d[space.name] = float(np.mean(delta[rows, cols])) if keys else 0.0
         context.dissimilarity = d
         moving = [n for n in d if context.motion[n] >= cfg.static_threshold_m]
         if not moving:

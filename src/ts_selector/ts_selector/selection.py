@@ -186,6 +186,19 @@ def _static_basis(candidate: TaskSpace, static: Sequence[TaskSpace], pool: TaskS
             and not _conflicts(config.conflict_method, [t, candidate], pool)]
 
 
+def alignment_series(pool: TaskSpacePool, selected: Sequence[str], config: VarianceConfig,
+                     ) -> list[NDArray[np.float64]]:
+    """The series that drive the alignment: per demonstration the ``selected`` task spaces
+    stacked (all non-alias spaces if none is selected), radians scaled to metres."""
+    by_name = {s.name: s for s in pool.task_spaces}
+    drive = ([by_name[n] for n in selected] if selected
+             else [s for s in pool.task_spaces if not s.alias_of])
+    return [
+        np.hstack([d.values[:, pool.columns(s.name)] * unit_scale(s.unit, config) for s in drive])
+        for d in pool.demonstrations
+    ]
+
+
 def align_to_reference(
     series: Sequence[NDArray[np.float64]], full: Sequence[NDArray[np.float64]],
     backend: str = 'dtaidistance',
@@ -196,15 +209,13 @@ def align_to_reference(
     Returns the reference position in the list and aligned (J, n_ref, D): for every reference
     sample, the mean of the samples of demonstration j the warping path maps onto it.
     """
-    m = dtw.distance_matrix(series, backend)
-    ref = int(np.argmin(m.sum(axis=1)))
+    ref, paths = dtw.medoid_paths(series, backend)
     n_ref = len(series[ref])
     out = np.empty((len(series), n_ref, full[0].shape[1]))
-    for j, (s, f) in enumerate(zip(series, full, strict=True)):
-        if j == ref:
+    for j, (path, f) in enumerate(zip(paths, full, strict=True)):
+        if path is None:
             out[j] = f
             continue
-        path = np.asarray(dtw.warping_path(s, series[ref], backend))
         acc = np.zeros((n_ref, f.shape[1]))
         cnt = np.zeros(n_ref)
         np.add.at(acc, path[:, 1], f[path[:, 0]])
@@ -273,13 +284,7 @@ def select(
             selected=reason == 'selected', reason=reason,
             dissimilarity=context.dissimilarity.get(s.name, float('nan')),
         ))
-    # alignment on the selected spaces (all spaces if none was selected)
-    drive = chosen or [s for s in pool.task_spaces if not s.alias_of]
-    series = [
-        np.hstack([d.values[:, pool.columns(s.name)] * unit_scale(s.unit, config.variance)
-                   for s in drive])
-        for d in pool.demonstrations
-    ]
+    series = alignment_series(pool, [s.name for s in chosen], config.variance)
     ref, aligned_all = align_to_reference(series, [d.values for d in pool.demonstrations],
                                           config.variance.dtw_backend)
     times = pool.demonstrations[ref].times.copy()
