@@ -101,3 +101,29 @@ def test_head_turn_moves_the_background(renderer: Renderer) -> None:
     a = renderer.render([], camera_poses(0.0, 0.45)['camera_left']).image
     b = renderer.render([], camera_poses(0.1, 0.45)['camera_left']).image
     assert np.abs(a.astype(int) - b.astype(int)).mean() > 5.0
+
+
+def test_silhouette_edges_are_antialiased_so_the_centroid_moves_sub_pixel() -> None:
+    """Edge pixels get the area-weighted mix of object and background: a box moved in steps of
+    a fifth of a pixel moves its intensity centroid by the same steps (no staircase)."""
+    pose = camera_poses(0.0, 0.45)['camera_left']
+    T = invert_transform(pose)
+    base = np.array([0.1, 0.0, 0.785])
+    residuals = {}
+    for supersample in (1, 4):
+        renderer = Renderer(RIG.left, [], noise_sigma=0.0, blur_sigma=0.0, supersample=supersample)
+        shifts, centroids = [], []
+        for k in range(6):
+            # about 0.2 px to the right per step at this distance
+            position = base + np.array([0.0, -0.00035 * k, 0.0])
+            image = renderer.render([_object('red', 'box', (0.05, 0.05, 0.05), position)], pose)
+            red = image.image[:, :, 2].astype(float)
+            u = (red.sum(0) * np.arange(red.shape[1])).sum() / red.sum()
+            shifts.append(RIG.left.project_raw(transform_points(T, position[None]))[0, 0])
+            centroids.append(u)
+        fit = np.polyfit(shifts, centroids, 1)
+        residuals[supersample] = float(np.abs(np.polyval(fit, shifts) - centroids).max())
+        assert abs(fit[0] - 1.0) < 0.2
+    print(residuals)
+    assert residuals[4] < 0.03
+    assert residuals[4] < 0.5 * residuals[1]

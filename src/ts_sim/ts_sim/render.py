@@ -271,8 +271,13 @@ class Renderer:
         noise_sigma: float = 2.0,
         blur_sigma: float = 0.6,
         seed: int = 0,
+        supersample: int = 4,
     ) -> None:
+        if not 1 <= int(supersample) <= 16:
+            raise RenderError(f'supersample must be 1..16 subpixels per pixel side, got '
+                              f'{supersample}')
         self.camera = camera
+        self.supersample = int(supersample)
         self.room = room
         self.noise_sigma = float(noise_sigma)
         self.blur_sigma = float(blur_sigma)
@@ -318,11 +323,10 @@ class Renderer:
         T_cw = invert_transform(T_world_camera)
         R_cw, t_cw = T_cw[:3, :3], T_cw[:3, 3]
         image = self._draw_room(R_cw, t_cw, T_world_camera[:3, 3])
-        zbuf = np.full((h, w), np.inf)
-        owner = np.full((h, w), -1, np.int16)
-        silhouettes = {}
-        for k, obj in enumerate(objects):
-            silhouettes[obj.name] = self._draw_object(image, zbuf, owner, k, obj, R_cw, t_cw)
+        silhouettes = {obj.name: 0 for obj in objects}
+        visible = {obj.name: 0 for obj in objects}
+        for group in self._object_groups(objects, R_cw, t_cw):
+            self._draw_group(image, group, objects, R_cw, t_cw, silhouettes, visible)
         if self.blur_sigma > 0.0:
             image = cv2.GaussianBlur(image, (0, 0), self.blur_sigma)
         if self._noise and rng is not None:
@@ -330,8 +334,6 @@ class Renderer:
             dy, dx = (int(v) for v in rng.integers(0, self._NOISE_PAD, size=2))
             image += bank[dy : dy + h, dx : dx + w]
         out = np.clip(image + 0.5, 0, 255).astype(np.uint8)
-        counts = np.bincount(owner[owner >= 0].ravel(), minlength=len(objects))
-        visible = {obj.name: int(counts[k]) for k, obj in enumerate(objects)}
         return RenderResult(out, visible, silhouettes)
 
     # -- background planes: homographies into the ideal image, then the lens distortion
@@ -368,23 +370,98 @@ class Renderer:
                         borderMode=cv2.BORDER_REPLICATE)
         return raw.astype(np.float32)
 
-    # -- one object: back-face culled planar faces, depth-tested per pixel
-    def _draw_object(
+    # -- objects: back-face culled planar faces, depth-tested per subpixel, then box-filtered
+    def _object_groups(
+        self, objects: list[SceneObject], R_cw: Array, t_cw: Array
+    ) -> list[tuple[list[int], tuple[int, int, int, int]]]:
+        """Objects whose image boxes overlap, drawn together: (indices, pixel box x0, y0, x1,
+        y1) per group; objects behind the camera or outside the image are left out."""
+        cam = self.camera
+        boxes: list[tuple[list[int], list[int]]] = []
+        for k, obj in enumerate(objects):
+            verts = np.vstack([f.vertices for f in obj.faces]) @ (R_cw @ obj.rotation).T
+            verts += R_cw @ obj.position + t_cw
+            verts = verts[verts[:, 2] > NEAR]
+            if len(verts) == 0:
+                continue
+            uv = cam.project_raw(verts)
+            uv = uv[np.isfinite(uv).all(axis=1)]
+            if len(uv) == 0:
+                continue
+            x0, y0 = np.floor(uv.min(axis=0)).astype(int) - 1
+            x1, y1 = np.ceil(uv.max(axis=0)).astype(int) + 2
+            box = [max(x0, 0), max(y0, 0), min(x1, cam.width), min(y1, cam.height)]
+            if box[0] >= box[2] or box[1] >= box[3]:
+                continue
+            boxes.append(([k], box))
+        merged = True
+        while merged:  # union of overlapping boxes until none overlap
+            merged = False
+            for i, j in itertools.combinations(range(len(boxes)), 2):
+                a, b = boxes[i][1], boxes[j][1]
+                if a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]:
+                    box = [min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3])]
+                    boxes[i] = (boxes[i][0] + boxes[j][0], box)
+                    del boxes[j]
+                    merged = True
+                    break
+        return [(ks, (b[0], b[1], b[2], b[3])) for ks, b in boxes]
+
+    def _draw_group(
         self,
         image: Array,
+        group: tuple[list[int], tuple[int, int, int, int]],
+        objects: list[SceneObject],
+        R_cw: Array,
+        t_cw: Array,
+        silhouettes: dict[str, int],
+        visible: dict[str, int],
+    ) -> None:
+        """Draw a group of objects on an s x s subpixel grid of their image box (z-buffered per
+        subpixel), then average each pixel's subpixels (box filter): an edge pixel gets the
+        area-weighted mix of object and background, as a real sensor pixel integrates the light
+        falling on it (no staircase silhouettes quantised to whole pixels)."""
+        s = self.supersample
+        indices, (x0, y0, x1, y1) = group
+        hs, ws = s * (y1 - y0), s * (x1 - x0)
+        colour = cv2.resize(image[y0:y1, x0:x1], (ws, hs), interpolation=cv2.INTER_NEAREST)
+        # subpixel rays: bilinear between pixel-centre rays (cv2.resize maps subpixel centres)
+        rays = cv2.resize(self._rays[y0:y1, x0:x1].astype(np.float32), (ws, hs),
+                          interpolation=cv2.INTER_LINEAR)
+        zbuf = np.full((hs, ws), np.inf, np.float32)
+        owner = np.full((hs, ws), -1, np.int16)
+        for k in indices:
+            obj = objects[k]
+            silhouette = np.zeros((hs, ws), bool)
+            self._draw_object(colour, zbuf, owner, silhouette, rays, k, obj, R_cw, t_cw,
+                              (x0, y0))
+            silhouettes[obj.name] = round(int(silhouette.sum()) / (s * s))
+        counts = np.bincount(owner[owner >= 0].ravel(), minlength=len(objects))
+        for k in indices:
+            visible[objects[k].name] = round(int(counts[k]) / (s * s))
+        image[y0:y1, x0:x1] = cv2.resize(colour, (x1 - x0, y1 - y0),
+                                         interpolation=cv2.INTER_AREA)
+
+    def _draw_object(
+        self,
+        colour: Array,
         zbuf: Array,
         owner: NDArray[np.int16],
+        silhouette: NDArray[np.bool_],
+        rays: Array,
         k: int,
         obj: SceneObject,
         R_cw: Array,
         t_cw: Array,
-    ) -> int:
+        origin: tuple[int, int],
+    ) -> None:
+        """One object's faces into the subpixel buffers of a group whose box starts at pixel
+        ``origin``."""
         cam = self.camera
-        h, w = cam.height, cam.width
+        s = self.supersample
+        hs, ws = zbuf.shape
         R_co = R_cw @ obj.rotation
         t_co = R_cw @ obj.position + t_cw
-        silhouette = None
-        box = None
         albedo = np.array(obj.color_bgr, np.float32)
         for face in obj.faces:
             verts = face.vertices @ R_co.T + t_co
@@ -394,39 +471,32 @@ class Renderer:
             uv = cam.project_raw(verts)
             if not np.isfinite(uv).all():
                 continue
-            x0, y0 = np.floor(uv.min(axis=0)).astype(int)
-            x1, y1 = np.ceil(uv.max(axis=0)).astype(int) + 1
-            x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
-            if x0 >= x1 or y0 >= y1:
+            # pixel (u, v) -> subpixel coordinates of the group grid (subpixel centres at
+            # integers): pixel i covers [i - 0.5, i + 0.5), i.e. subpixels s*i .. s*i + s - 1
+            sub = (uv - np.asarray(origin, float) + 0.5) * s - 0.5
+            a0, b0 = np.floor(sub.min(axis=0)).astype(int)
+            a1, b1 = np.ceil(sub.max(axis=0)).astype(int) + 1
+            a0, b0, a1, b1 = max(a0, 0), max(b0, 0), min(a1, ws), min(b1, hs)
+            if a0 >= a1 or b0 >= b1:
                 continue
-            mask = np.zeros((y1 - y0, x1 - x0), np.uint8)
-            pts = np.round((uv - [x0, y0]) * 16.0).astype(np.int32)
+            mask = np.zeros((b1 - b0, a1 - a0), np.uint8)
+            pts = np.round((sub - [a0, b0]) * 16.0).astype(np.int32)
             cv2.fillConvexPoly(mask, pts, 1, lineType=cv2.LINE_8, shift=4)
             inside = mask.astype(bool)
             if not inside.any():
                 continue
-            if silhouette is None:
-                silhouette = np.zeros((h, w), bool)
-                box = [x0, y0, x1, y1]
-            else:
-                box = [min(box[0], x0), min(box[1], y0), max(box[2], x1), max(box[3], y1)]
-            silhouette[y0:y1, x0:x1] |= inside
-            # Depth along the optical axis of the face plane n . X = c for each pixel ray.
-            rays = self._rays[y0:y1, x0:x1]
+            silhouette[b0:b1, a0:a1] |= inside
+            # Depth along the optical axis of the face plane n . X = c for each subpixel ray.
             c = float(np.dot(normal, verts[0]))
             with np.errstate(divide='ignore', invalid='ignore'):
-                z = c / (rays @ normal)
-            sub_z = zbuf[y0:y1, x0:x1]
+                z = c / (rays[b0:b1, a0:a1] @ normal.astype(np.float32))
+            sub_z = zbuf[b0:b1, a0:a1]
             draw = inside & (z > NEAR) & (z < sub_z)
             if not draw.any():
                 continue
             world_normal = obj.rotation @ face.normal
             lambert = max(0.0, float(np.dot(world_normal, LIGHT_DIRECTION)))
             shade = face.shade * (AMBIENT + DIFFUSE * lambert)
-            image[y0:y1, x0:x1][draw] = albedo * shade
+            colour[b0:b1, a0:a1][draw] = albedo * shade
             sub_z[draw] = z[draw]
-            owner[y0:y1, x0:x1][draw] = k
-        if silhouette is None:
-            return 0
-        # Pixels of this object hidden later by nearer objects are still part of its silhouette.
-        return int(silhouette[box[1]:box[3], box[0]:box[2]].sum())
+            owner[b0:b1, a0:a1][draw] = k

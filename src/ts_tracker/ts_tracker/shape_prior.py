@@ -209,7 +209,7 @@ class ShapePrior:
         up: Array, iterations: int = 2, settle_m: float = 0.002,
     ) -> Array:
         """The solid's centre (3,) in the left rectified frame from the observed rectified
-        centroids (2,) and raw-pixel covariances (2, 2) of both views; ``up`` (3,) is world z
+        centroids (2,) and covariances (2, 2) of both views; ``up`` (3,) is world z
         in the left rectified frame. The offsets are predicted at the plain triangulation (and
         up to ``iterations - 1`` more times at the corrected centre, while it moves more than
         ``settle_m``)."""

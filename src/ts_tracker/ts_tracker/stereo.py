@@ -28,23 +28,26 @@ Array = NDArray[np.float64]
 @dataclass(frozen=True)
 class StereoConfig:
     """Epipolar tolerance (rectified pixels, plus ``epipolar_fraction`` of the blob's minor
-    extent), working depth range (m), the largest left/right area ratio, and the assumed
-    standard deviations (rad) of the back-projected axis planes and of the blob-ends direction
-    that weight the two axis cues."""
+    extent), working depth range (m), the largest left/right area ratio, and the assumed pixel
+    errors that weight the two axis cues: ``axis_line_px`` of the image axis line across its
+    direction at the blob ends, ``axis_end_px`` of the blob ends along it."""
 
     epipolar_tolerance_px: float = 3.0
     epipolar_fraction: float = 0.25
     min_depth_m: float = 0.25
     max_depth_m: float = 4.0
     max_area_ratio: float = 2.0
-    plane_sigma: float = 0.002
-    ends_sigma: float = 1.0
+    axis_line_px: float = 0.05
+    axis_end_px: float = 0.15
 
     def __post_init__(self) -> None:
         if self.epipolar_tolerance_px <= 0.0 or not (0.0 < self.min_depth_m < self.max_depth_m):
             raise ConfigError('need epipolar_tolerance_px > 0 and 0 < min_depth_m < max_depth_m')
         if self.max_area_ratio < 1.0:
             raise ConfigError(f'max_area_ratio must be >= 1, got {self.max_area_ratio}')
+        if not (self.axis_line_px > 0.0 and self.axis_end_px > 0.0):
+            raise ConfigError(f'axis_line_px and axis_end_px must be > 0, got '
+                              f'{self.axis_line_px}, {self.axis_end_px}')
 
 
 @dataclass(frozen=True)
@@ -75,29 +78,44 @@ def rectify_points(camera: PinholeCamera, uv_raw: Array) -> Array:
 
 @dataclass(frozen=True)
 class RectifiedBlob:
-    """A blob with its centroid (2,), unit principal direction (2,) and two ends (2, 2) in the
-    rectified image."""
+    """A blob with its centroid (2,), unit principal direction (2,), two ends (2, 2) and
+    covariance (2, 2) (through the local Jacobian of the rectification) in the rectified
+    image."""
 
     blob: Blob
     centroid: Array
     direction: Array
     ends: Array
+    covariance: Array
+
+
+# a bar of length L has its ends at +-sqrt(3) standard deviations of its silhouette
+_END_STDS = math.sqrt(3.0)
+_JACOBIAN_STEP = 4.0  # px, for the local Jacobian of the rectification
+_STEP_U = np.array([_JACOBIAN_STEP, 0.0])
+_STEP_V = np.array([0.0, _JACOBIAN_STEP])
 
 
 def rectify_blobs(camera: PinholeCamera, blobs: list[Blob]) -> list[RectifiedBlob]:
-    """Rectify centroid, axis tip and ends of every blob of a view in one call."""
+    """Rectify centroid, axis tip and ends of every blob of a view in one call. The ends are
+    the moment ends, centroid -+ sqrt(3) major standard deviations along the principal axis:
+    they come from every pixel of the silhouette (sub-pixel), unlike its extreme pixels."""
     if not blobs:
         return []
     raw = []
     for b in blobs:
         step = max(b.major_std, 1.0)
+        half = _END_STDS * b.major_std
         raw.extend([b.centroid, b.centroid + step * b.axis,
-                    b.centroid + b.extent[0] * b.axis, b.centroid + b.extent[1] * b.axis])
-    rect = rectify_points(camera, np.array(raw)).reshape(len(blobs), 4, 2)
+                    b.centroid - half * b.axis, b.centroid + half * b.axis,
+                    b.centroid + _STEP_U, b.centroid + _STEP_V])
+    rect = rectify_points(camera, np.array(raw)).reshape(len(blobs), 6, 2)
     out = []
     for b, r in zip(blobs, rect, strict=True):
         d = r[1] - r[0]
-        out.append(RectifiedBlob(b, r[0], d / max(float(np.linalg.norm(d)), 1e-12), r[2:4]))
+        J = np.column_stack([r[4] - r[0], r[5] - r[0]]) / _JACOBIAN_STEP
+        out.append(RectifiedBlob(b, r[0], d / max(float(np.linalg.norm(d)), 1e-12), r[2:4],
+                                 J @ b.covariance @ J.T))
     return out
 
 
@@ -154,46 +172,61 @@ class StereoMatcher:
                      and right[j].blob.elongation >= min_elongation)
         # the reference point of an object is its silhouette centroid (for a bottle that is
         # below the middle of its height; ts_sim's ground truth uses the same point)
+        rl, rr = left[i], right[j]
         if prior is not None and up is not None:
-            position = prior.correct(left[i].centroid, right[j].centroid,
-                                     left[i].blob.covariance, right[j].blob.covariance, up)
+            position = prior.correct(rl.centroid, rr.centroid, rl.covariance, rr.covariance, up)
         else:
-            position = self.rig.points_from_rectified(left[i].centroid, right[j].centroid)[0]
-        axis = self._axis(left[i], right[j]) if elongated else None
+            position = self.rig.points_from_rectified(rl.centroid, rr.centroid)[0]
+        axis = self._axis(rl, rr, position) if elongated else None
         return StereoMeasurement(position, axis, dv, disparity)
 
-    def _axis(self, rl: RectifiedBlob, rr: RectifiedBlob) -> Array | None:
-        """3D principal axis (unit, left rectified frame) of a matched pair.
+    def _axis(self, rl: RectifiedBlob, rr: RectifiedBlob, centre: Array) -> Array | None:
+        """3D principal axis (unit, left rectified frame) of a matched pair near ``centre``.
 
-        Least squares over unit vectors a: the axis lies in both back-projected planes
-        (n_left . a = 0, n_right . a = 0) and, with a small weight, along the line through the
-        triangulated blob ends; the ends only decide when the two planes (nearly) coincide.
+        Two cues, each weighted by its covariance (so the better conditioned one decides):
+        the axis lies in both back-projected planes through each camera centre and its image
+        axis line (n_left . v = 0, n_right . v = 0), and it is the difference v_e of the
+        triangulated moment ends, whose depth is known much worse than its lateral position
+        (depth error Z^2 / (f B) per pixel of disparity). With v the axis vector of the ends,
+        minimise sum_views (n . v)^2 / s_n^2 + (v - v_e)^T C_e^-1 (v - v_e): a 3x3 linear
+        system. When the axis lies in an epipolar plane the two planes coincide and only the
+        ends' disparity difference gives the axis' tilt in depth.
         """
         left, right = self.rig.left, self.rig.right
         n_left = _cross(_ray(left, rl.centroid), _ray(left, rl.centroid + rl.direction))
         n_right = _cross(_ray(right, rr.centroid), _ray(right, rr.centroid + rr.direction))
         n_left /= np.linalg.norm(n_left)
         n_right /= np.linalg.norm(n_right)
-        M = (np.outer(n_left, n_left) + np.outer(n_right, n_right)) / self.config.plane_sigma**2
-        ends = self._ends_direction(rl, rr)
-        if ends is not None:
-            M += (np.eye(3) - np.outer(ends, ends)) / self.config.ends_sigma**2
-        eigenvalues, eigenvectors = np.linalg.eigh(M)
-        axis = eigenvectors[:, 0]
-        if eigenvalues[1] - eigenvalues[0] < 1e-6 * eigenvalues[2]:
-            return None  # not determined
+        ends = self._ends_vector(rl, rr)
+        depth = float(centre[2])
+        if ends is None or not np.isfinite(depth) or depth <= 0.0:
+            return None
+        f = left.fx
+        # the axis line displaced by axis_line_px at its two ends (in opposite directions)
+        s_n2 = 2.0 * (depth * self.config.axis_line_px / f) ** 2
+        # each end: lateral error from the mean of two views, depth from the disparity
+        s_lateral2 = (depth * self.config.axis_end_px / f) ** 2
+        s_depth2 = 4.0 * (depth * depth * self.config.axis_end_px / (f * self.rig.baseline)) ** 2
+        r = centre / np.linalg.norm(centre)
+        rr_t = np.outer(r, r)
+        C_inv = (np.eye(3) - rr_t) / s_lateral2 + rr_t / s_depth2
+        M = (np.outer(n_left, n_left) + np.outer(n_right, n_right)) / s_n2 + C_inv
+        v = np.linalg.solve(M, C_inv @ ends)
+        norm = float(np.linalg.norm(v))
+        if not np.isfinite(norm) or norm == 0.0:
+            return None
+        axis = v / norm
         if axis[1] > 0.0:  # image-up (rectified -y) sign; the world sign is chosen later
             axis = -axis
         return axis
 
-    def _ends_direction(self, rl: RectifiedBlob, rr: RectifiedBlob) -> Array | None:
-        """Unit direction between the two triangulated blob ends, or None."""
+    def _ends_vector(self, rl: RectifiedBlob, rr: RectifiedBlob) -> Array | None:
+        """Vector (3,) between the two triangulated moment ends, or None."""
         ends_l, ends_r = rl.ends, rr.ends
         if np.dot(ends_l[1] - ends_l[0], ends_r[1] - ends_r[0]) < 0.0:
             ends_r = ends_r[::-1]
         points = self.rig.points_from_rectified(ends_l, ends_r)
         d = points[1] - points[0]
-        norm = float(np.linalg.norm(d))
-        if not np.isfinite(norm) or norm == 0.0:
+        if not np.isfinite(d).all() or not d.any():
             return None
-        return d / norm
+        return d
