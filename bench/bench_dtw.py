@@ -18,7 +18,11 @@ the variance criterion does) and the selection of ``ts_selector.select`` on that
   space and for the alignment series (C loop over all pairs, ``parallel=False``, or
   ``parallel=True`` with ``--parallel``); ``path``, ``dtw_ndim.warping_path`` per pair (paths,
   the function the selector called before);
-- the ratios of ``selector`` to each reference (target <= 1.5).
+- the ratios of ``selector`` to each reference (target <= 1.5);
+- ``matrix distinct``: ``distance_matrix_fast`` on the task spaces with distinct trajectories
+  only (``distinct S``: role-based spaces identical to a named space in every demonstration
+  counted once, as ``pairwise_dtw`` computes them) plus the alignment series, and the
+  selector's ratio to it: the cost per pair actually computed.
 
 Best of ``--repeat`` for every timing, the timings of one configuration interleaved. Checks that
 the selector's distances equal ``dtw_ndim.distance`` (max relative difference printed) and its
@@ -79,6 +83,11 @@ def measure(scenario: str, n: int, cfg: VarianceConfig, repeat: int, parallel: b
     groups = [[np.ascontiguousarray(t, dtype=np.double) for t in g]
               for g in [*series.values(), drive]]
     pairs = [(g[j], g[k]) for g in groups for j in range(n) for k in range(j + 1, n)]
+    # the task spaces with distinct trajectories (pairwise_dtw computes each of them once)
+    seen: dict[bytes, int] = {}
+    for q, g in enumerate(groups[:-1]):
+        seen.setdefault(b''.join(t.tobytes() for t in g) + str([t.shape for t in g]).encode(), q)
+    distinct = [groups[q] for q in seen.values()] + [groups[-1]]
 
     def selector(backend: str = 'dtaidistance') -> None:
         pairwise_dtw(series, backend)
@@ -89,6 +98,8 @@ def measure(scenario: str, n: int, cfg: VarianceConfig, repeat: int, parallel: b
         'numpy': lambda: selector('numpy'),
         'dist_fast': lambda: [dtw_ndim.distance_fast(a, b) for a, b in pairs],
         'matrix': lambda: [dtw_ndim.distance_matrix_fast(g, parallel=parallel) for g in groups],
+        'matrix_distinct': lambda: [dtw_ndim.distance_matrix_fast(g, parallel=parallel)
+                                    for g in distinct],
         'path': lambda: [dtw_ndim.warping_path(a, b, use_c=True) for a, b in pairs],
     }, repeat, clock)
     results = pairwise_dtw(series)
@@ -101,11 +112,13 @@ def measure(scenario: str, n: int, cfg: VarianceConfig, repeat: int, parallel: b
                for p, (a, b) in zip(paths, pairs, strict=False)):
         raise SystemExit(f'{scenario} J={n}: a warping path differs from dtaidistance')
     r = (t['selector'] / t['dist_fast'], t['selector'] / t['matrix'],
-         t['selector'] / t['path'], t['numpy'] / t['matrix'])
+         t['selector'] / t['path'], t['numpy'] / t['matrix'],
+         t['selector'] / t['matrix_distinct'])
     ms = {k: f'{1e3 * v:.1f}' for k, v in t.items()}
-    return (f'| {scenario} | {n} | {len(series)} | {len(pairs)} | {ms["selector"]} '
-            f'| {ms["numpy"]} | {ms["dist_fast"]} | {ms["matrix"]} | {ms["path"]} '
-            f'| {r[0]:.2f} | {r[1]:.2f} | {r[2]:.2f} | {r[3]:.2f} | {rel:.1e} |'), r
+    return (f'| {scenario} | {n} | {len(series)} | {len(distinct) - 1} | {len(pairs)} '
+            f'| {ms["selector"]} | {ms["numpy"]} | {ms["dist_fast"]} | {ms["matrix"]} '
+            f'| {ms["path"]} | {r[0]:.2f} | {r[1]:.2f} | {r[2]:.2f} | {r[3]:.2f} '
+            f'| {ms["matrix_distinct"]} | {r[4]:.2f} | {rel:.1e} |'), r
 
 
 def main() -> None:
@@ -123,9 +136,10 @@ def main() -> None:
     print(f'# dtaidistance C API direct: {dtw.c_api_available()}; cores: '
           f'{sorted(os.sched_getaffinity(0))}; load average {os.getloadavg()[0]:.1f}; '
           f'matrix parallel={args.parallel}; clock {args.clock}')
-    print('| scenario | J | S | pairs | selector ms | numpy ms | dist_fast ms | matrix ms '
-          '| path ms | sel/dist_fast | sel/matrix | sel/path | numpy/matrix | max rel diff |')
-    print('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
+    print('| scenario | J | S | distinct S | pairs | selector ms | numpy ms | dist_fast ms '
+          '| matrix ms | path ms | sel/dist_fast | sel/matrix | sel/path | numpy/matrix '
+          '| matrix distinct ms | sel/matrix distinct | max rel diff |')
+    print('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
     ratios = []
     for scenario in args.scenarios:
         for n in args.demos:
@@ -134,8 +148,8 @@ def main() -> None:
             ratios.append(r)
     worst = np.max(np.array(ratios), axis=0)
     print(f'\nworst ratios: selector/dist_fast {worst[0]:.2f}, selector/matrix {worst[1]:.2f}, '
-          f'selector/path {worst[2]:.2f}, numpy/matrix {worst[3]:.2f}; load average now '
-          f'{os.getloadavg()[0]:.1f}')
+          f'selector/path {worst[2]:.2f}, numpy/matrix {worst[3]:.2f}, selector/matrix on the '
+          f'distinct spaces {worst[4]:.2f}; load average now {os.getloadavg()[0]:.1f}')
 
 
 if __name__ == '__main__':

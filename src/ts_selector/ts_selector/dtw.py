@@ -273,28 +273,36 @@ def _c_batch(st: _Stacked, ia: NDArray[np.intp], ib: NDArray[np.intp], api: _CAp
              ) -> PairBatch:
     """DTW of the pairs (series ia[p], series ib[p]) of ``st`` through the C API."""
     P = len(ia)
+    if P == 0:
+        return PairBatch.of([])
     values, dims = st.values, st.values.shape[1]
     sa, na, sb, nb = st.start[ia], st.length[ia], st.start[ib], st.length[ib]
-    # pair p writes its path (from its end) into columns off[p] .. off[p] + na + nb of ij
-    off = np.zeros(P + 1, dtype=np.intp)
-    np.cumsum(na + nb, out=off[1:])
-    ij = np.empty((2, int(off[-1])), dtype=np.intp)
-    length = np.empty(P, dtype=np.intp)
+    # The C function writes a path from its end. The pairs are computed last to first, each
+    # path right after the previous one in ij, so that ij read backwards holds every path
+    # forwards, in pair order: no copy.
+    capacity = int(np.sum(na + nb))
+    ij = np.empty((2, capacity), dtype=np.intp)
+    isz = ij.itemsize
+    from_at, to_at = ij.ctypes.data, ij.ctypes.data + capacity * isz
+    out_length = ctypes.c_ssize_t()
+    length_at = ctypes.addressof(out_length)
     dist = np.empty(P)
-    row, isz = dims * values.itemsize, ij.itemsize
-    to_from = ij.ctypes.data + off[:-1] * isz
+    length = [0] * P
+    row = dims * values.itemsize
+    a_at = (values.ctypes.data + sa * row).tolist()
+    b_at = (values.ctypes.data + sb * row).tolist()
+    n_a, n_b = na.tolist(), nb.tolist()
     fn, settings = api.path, api.settings_ref
-    for p, args in enumerate(zip(
-            (values.ctypes.data + sa * row).tolist(), na.tolist(),
-            (values.ctypes.data + sb * row).tolist(), nb.tolist(), to_from.tolist(),
-            (to_from + ij.shape[1] * isz).tolist(),
-            (length.ctypes.data + np.arange(P) * isz).tolist(), strict=True)):
-        dist[p] = fn(*args, dims, settings)
+    used = 0
+    for p in range(P - 1, -1, -1):
+        dist[p] = fn(a_at[p], n_a[p], b_at[p], n_b[p], from_at + used, to_at + used, length_at,
+                     dims, settings)
+        length[p] = out_length.value
+        used += out_length.value * isz
     bounds = np.zeros(P + 1, dtype=np.intp)
     np.cumsum(length, out=bounds[1:])
-    # reverse every path in one gather, then the squared distance of every step
-    src = np.repeat(off[:-1] + length - 1 + bounds[:-1], length) - np.arange(int(bounds[-1]))
-    path = np.take(ij, src, axis=1).T.astype(np.int64, copy=False)
+    path = ij[:, int(bounds[-1]) - 1::-1].T.astype(np.int64, copy=False)
+    # the squared distance of every step
     diff = np.take(values, np.repeat(sa, length) + path[:, 0], axis=0)
     diff -= np.take(values, np.repeat(sb, length) + path[:, 1], axis=0)
     return PairBatch(distance=dist, bounds=bounds, path=path,
