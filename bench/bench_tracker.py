@@ -70,7 +70,8 @@ def _with_shape_priors() -> TrackerConfig:
     objects = tuple(replace(o, shape=priors[o.name][0], size_m=priors[o.name][1])
                     if o.name in priors else o for o in DEFAULT_OBJECTS)
     # as in config/objects/*.yaml: soft segmentation edges with the priors
-    return TrackerConfig(objects=objects, segmentation=SegmentationConfig(edge_ramp=15.0))
+    return TrackerConfig(objects=objects,
+                         segmentation=SegmentationConfig(edge_ramp=15.0, hue_ramp=20.0))
 
 
 def bench_core(pairs: int, shape_priors: bool = False) -> None:

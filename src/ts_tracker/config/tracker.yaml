@@ -3,7 +3,7 @@
 tracker:
   ros__parameters:
     segmentation: {downscale: 2, morphology_kernel: 3, roi_margin_px: 4, max_candidates: 3,
-      edge_ramp: 0.0, border_margin_px: 1, fill_holes: true}
+      edge_ramp: 0.0, hue_ramp: 0.0, border_margin_px: 1, fill_holes: true}
     stereo: {epipolar_tolerance_px: 3.0, epipolar_fraction: 0.25, min_depth_m: 0.25,
       max_depth_m: 4.0, max_area_ratio: 2.0, axis_line_px: 0.05, axis_end_px: 0.15}
     saliency: {window_s: 0.6, time_constant_s: 0.2, detrend: true, position_weight: 10000.0,

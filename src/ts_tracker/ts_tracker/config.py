@@ -31,6 +31,7 @@ _DESCRIPTIONS = {
     'segmentation.roi_margin_px': 'margin around a coarse blob for the fine mask (pixels)',
     'segmentation.max_candidates': 'blobs kept per object and view',
     'segmentation.edge_ramp': 'half width of the soft S/V edge ramp (0 = binary mask)',
+    'segmentation.hue_ramp': 'soft edges only: hue fall-off outside the ranges (0 = none)',
     'segmentation.border_margin_px': 'drop blobs this close to the image border (-1 = keep)',
     'segmentation.fill_holes': 'fill holes of each fine mask (solid silhouettes)',
     'stereo.epipolar_tolerance_px': 'largest row difference of matched rectified centroids (px)',

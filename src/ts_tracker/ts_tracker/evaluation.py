@@ -4,7 +4,8 @@ Measures what issue 3 asks: 3D position RMSE for objects 0.8-1.5 m from the came
 the head moves), axis error of elongated objects, detection rate of objects that are fully in
 both views and not occluded, and how fast the shaken object becomes salient. Occlusion and
 visibility are decided geometrically from the ground truth: each object is a sphere of its
-bounding sphere, projected with the calibration and the head pose of the frame.
+bounding sphere, projected with the calibration and the head pose of the frame; two upright
+objects whose bounding cylinders intersect (an object inside a container) occlude each other.
 """
 
 from __future__ import annotations
@@ -71,14 +72,41 @@ class BagAccuracy:
     frames: int
 
 
+def _upright_cylinder(scale: Array, quaternion: Array) -> tuple[float, float] | None:
+    """Radius and half height (m) of the vertical cylinder around an upright object of extent
+    ``scale``, or None when its axis is tilted more than 10 degrees."""
+    if axis_angle_deg(quaternion_to_axis(quaternion), (0.0, 0.0, 1.0)) > 10.0:
+        return None
+    return 0.5 * float(math.hypot(scale[0], scale[1])), 0.5 * float(scale[2])
+
+
+def _nested(truth: dict[str, tuple[Array, Array]], scales: dict[str, Array]) -> set[str]:
+    """Objects whose upright bounding cylinders intersect another's (an object inside or
+    touching a container): the container's walls hide part of the one inside, which hides part
+    of the container, whatever their centres' depths."""
+    out: set[str] = set()
+    for a, b in itertools.combinations(truth, 2):
+        if a not in scales or b not in scales:
+            continue
+        ca = _upright_cylinder(scales[a], truth[a][1])
+        cb = _upright_cylinder(scales[b], truth[b][1])
+        if ca is None or cb is None:
+            continue
+        pa, pb = truth[a][0], truth[b][0]
+        if (float(np.linalg.norm(pa[:2] - pb[:2])) < ca[0] + cb[0]
+                and abs(float(pa[2] - pb[2])) < ca[1] + cb[1]):
+            out |= {a, b}
+    return out
+
+
 def _visibility(
     rig: StereoRig, poses: dict[str, Array], truth: dict[str, tuple[Array, Array]],
-    radii: dict[str, float],
+    radii: dict[str, float], scales: dict[str, Array] | None = None,
 ) -> tuple[dict[str, bool], dict[str, bool], dict[str, float]]:
-    """Per object: fully inside both images, occluded (discs overlap a nearer object) in a view,
-    and depth in the left camera."""
+    """Per object: fully inside both images, occluded (discs overlap a nearer object in a view,
+    or nested with another object, see :func:`_nested`), and depth in the left camera."""
     inside = {n: True for n in truth}
-    occluded = {n: False for n in truth}
+    occluded = {n: n in _nested(truth, scales) if scales else False for n in truth}
     depth = {}
     for camera, frame in ((rig.left, 'camera_left'), (rig.right, 'camera_right')):
         T = invert_transform(poses[frame])
@@ -123,7 +151,7 @@ def evaluate(bag: TrackedBag, rig: StereoRig, geometry: HeadGeometry,
         previous = (out.frame.stamp, out.pan, out.tilt)
         poses = camera_poses(out.pan, out.tilt, geometry)
         inside, occluded, depth = _visibility(rig, poses, truth,
-                                              {n: radii.get(n, 0.05) for n in truth})
+                                              {n: radii.get(n, 0.05) for n in truth}, scales)
         for name, (position, quaternion) in truth.items():
             acc = objects.setdefault(name, ObjectAccuracy(name))
             pose = out.frame.objects.get(name)

@@ -81,6 +81,7 @@ class SegmentationConfig:
     roi_margin_px: int = 4
     max_candidates: int = 3
     edge_ramp: float = 0.0
+    hue_ramp: float = 0.0
     border_margin_px: int = 1
     fill_holes: bool = True
 
@@ -88,8 +89,9 @@ class SegmentationConfig:
         if self.downscale not in (1, 2, 4):
             raise ConfigError(f'downscale must be 1, 2 or 4, got {self.downscale}')
         if (self.morphology_kernel < 0 or self.roi_margin_px < 0 or self.max_candidates < 1
-                or self.edge_ramp < 0.0):
-            raise ConfigError('morphology_kernel, roi_margin_px and edge_ramp must be >= 0, '
+                or self.edge_ramp < 0.0 or self.hue_ramp < 0.0):
+            raise ConfigError('morphology_kernel, roi_margin_px, edge_ramp and hue_ramp must be '
+                              '>= 0, '
                               'max_candidates >= 1')
 
 
@@ -134,17 +136,29 @@ def threshold(hsv: NDArray[np.uint8], ranges: Sequence[HsvRange]) -> NDArray[np.
 
 
 def soft_membership(
-    hsv: NDArray[np.uint8], ranges: Sequence[HsvRange], ramp: float
+    hsv: NDArray[np.uint8], ranges: Sequence[HsvRange], ramp: float, hue_ramp: float = 0.0,
 ) -> NDArray[np.float32]:
     """Per-pixel membership in [0, 1]: hue inside a range, saturation and value ramping from 0 at
     ``lower - ramp`` to 1 at ``lower + ramp``. Edge pixels that mix object and background get a
-    fractional weight, so the centroid does not jump with the threshold (sub-pixel edges)."""
+    fractional weight, so the centroid does not jump with the threshold (sub-pixel edges). With
+    ``hue_ramp`` > 0 the hue falls off linearly to 0 at ``hue_ramp`` outside the range (circular
+    hue): a pixel mixing the object with a saturated background of another hue (a red box seen
+    against a blue container) keeps a partial weight instead of none."""
     h = hsv[:, :, 0]
     sat = hsv[:, :, 1].astype(np.float32)
     val = hsv[:, :, 2].astype(np.float32)
+    hf = h.astype(np.float32) if hue_ramp > 0.0 else None
     out = np.zeros(h.shape, np.float32)
     for lo, hi in ranges:
-        hue = (h >= lo[0]) & (h <= hi[0]) & (hsv[:, :, 1] <= hi[1]) & (hsv[:, :, 2] <= hi[2])
+        limits = (hsv[:, :, 1] <= hi[1]) & (hsv[:, :, 2] <= hi[2])
+        if hf is None:
+            hue = ((h >= lo[0]) & (h <= hi[0]) & limits).astype(np.float32)
+        else:
+            below = np.mod(lo[0] - hf, 180.0)  # hue distance below the range, circular
+            above = np.mod(hf - hi[0], 180.0)
+            outside = np.minimum(below, above)
+            outside[(h >= lo[0]) & (h <= hi[0])] = 0.0
+            hue = np.clip(1.0 - outside / hue_ramp, 0.0, 1.0) * limits
         w_s = np.clip((sat - (lo[1] - ramp)) * (0.5 / ramp), 0.0, 1.0)
         w_v = np.clip((val - (lo[2] - ramp)) * (0.5 / ramp), 0.0, 1.0)
         np.maximum(out, hue * w_s * w_v, out=out)
@@ -268,7 +282,7 @@ class ViewSegmenter:
         cv2.drawContours(support, [scaled], 0, 255, thickness=2 * (s + margin) + 1)
         ramp = self.config.edge_ramp
         if ramp > 0.0:
-            weights = soft_membership(hsv, obj.hsv_ranges, ramp)
+            weights = soft_membership(hsv, obj.hsv_ranges, ramp, self.config.hue_ramp)
             weights[support == 0] = 0.0
             return blob_from_mask(weights, (u0, v0))
         fine = cv2.bitwise_and(threshold(hsv, obj.hsv_ranges), support)
