@@ -1,7 +1,8 @@
 """DTW speed: the selector's DTW step against dtaidistance's C dtw_ndim on the same pairs.
 
     .venv/bin/python bench/bench_dtw.py [--demos 3 5 8 12 16 20] [--repeat 5]
-        [--scenarios leapfrog basket place gesture pour]
+        [--scenarios leapfrog basket place gesture pour] [--clock wall|cpu] [--parallel]
+    .venv/bin/python bench/bench_dtw.py --select [--demos ...]   # whole select() per J
 
 Per configuration (a ts_sim scenario, J demonstrations at 15 Hz resampled to the pool grid,
 dt 0.05 s, tracking-level noise 3 mm), the pool's S task spaces (radians scaled to metres as
@@ -42,9 +43,8 @@ from dtaidistance import dtw_ndim
 
 from ts_pool.demonstration import RawDemonstration
 from ts_pool.pool import TaskSpacePool, build_pool
-from ts_selector import dtw
-from ts_selector.criteria import VarianceConfig, pairwise_dtw, unit_scale
-from ts_selector.selection import alignment_series, select
+from ts_selector.criteria import VarianceConfig
+from ts_selector.selection import select
 from ts_sim.scenario import load_scenario
 from ts_sim.teacher import generate_demonstrations
 
@@ -73,10 +73,16 @@ def best_of(fns: dict[str, Callable[[], object]], repeat: int, clock: str = 'wal
     return best
 
 
-def measure(scenario: str, n: int, cfg: VarianceConfig, repeat: int, parallel: bool,
-            clock: str) -> tuple[str, tuple[float, ...]]:
+def measure(scenario: str, n: int, repeat: int, parallel: bool, clock: str,
+            ) -> tuple[str, tuple[float, ...]]:
     """One table row and its ratios (module doc)."""
+    # imported here so that ``--select`` also runs against older ts_selector versions
+    from ts_selector import dtw
+    from ts_selector.criteria import pairwise_dtw, unit_scale
+    from ts_selector.selection import alignment_series
+
     pool = make_pool(scenario, n, seed=n)
+    cfg = VarianceConfig()
     series = {s.name: [t * unit_scale(s.unit, cfg) for t in pool.trajectories(s.name)]
               for s in pool.task_spaces}
     drive = alignment_series(pool, select(pool).selected, cfg)
@@ -121,6 +127,23 @@ def measure(scenario: str, n: int, cfg: VarianceConfig, repeat: int, parallel: b
             f'| {ms["matrix_distinct"]} | {r[4]:.2f} | {rel:.1e} |'), r
 
 
+def select_times(scenarios: list[str], demos: list[int], repeat: int) -> None:
+    """CPU ms of ``ts_selector.select`` (the whole selector) per scenario and J, best of
+    ``repeat``; imports nothing else of ts_selector, so it runs against older versions too."""
+    import ts_selector
+
+    print(f'# select() CPU ms, best of {repeat}; ts_selector from {ts_selector.__file__}; '
+          f'load average {os.getloadavg()[0]:.1f}')
+    print('| scenario | ' + ' | '.join(f'J={n}' for n in demos) + ' |')
+    print('|---|' + '---|' * len(demos))
+    for scenario in scenarios:
+        row = []
+        for n in demos:
+            pool = make_pool(scenario, n, seed=n)
+            row.append(1e3 * best_of({'select': lambda p=pool: select(p)}, repeat, 'cpu')['select'])
+        print(f'| {scenario} | ' + ' | '.join(f'{t:.1f}' for t in row) + ' |')
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--demos', type=int, nargs='+', default=[3, 5, 8, 12, 16, 20])
@@ -131,8 +154,14 @@ def main() -> None:
                     help="'cpu': the process's CPU time (robust to other load on the machine)")
     ap.add_argument('--parallel', action='store_true',
                     help='distance_matrix_fast with parallel=True (OpenMP)')
+    ap.add_argument('--select', action='store_true',
+                    help='instead: CPU time of the whole ts_selector.select per scenario and J')
     args = ap.parse_args()
-    cfg = VarianceConfig()
+    if args.select:
+        select_times(args.scenarios, args.demos, args.repeat)
+        return
+    from ts_selector import dtw
+
     print(f'# dtaidistance C API direct: {dtw.c_api_available()}; cores: '
           f'{sorted(os.sched_getaffinity(0))}; load average {os.getloadavg()[0]:.1f}; '
           f'matrix parallel={args.parallel}; clock {args.clock}')
@@ -143,7 +172,7 @@ def main() -> None:
     ratios = []
     for scenario in args.scenarios:
         for n in args.demos:
-            row, r = measure(scenario, n, cfg, args.repeat, args.parallel, args.clock)
+            row, r = measure(scenario, n, args.repeat, args.parallel, args.clock)
             print(row)
             ratios.append(r)
     worst = np.max(np.array(ratios), axis=0)
