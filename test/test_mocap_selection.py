@@ -88,11 +88,6 @@ def _latest(env: dict[str, str], timeout: float = 20.0) -> tuple[DiagnosticArray
 
 
 @pytest.mark.timeout(240)
-@pytest.mark.xfail(strict=False, reason=(
-    'known limit (docs/selector.md): live, the pool and selector cut hands and costs by '
-    '/demonstration/index as the messages arrive; in a clean-clone CI run demonstration 0 lost '
-    '209 of 1901 hand frames and A.3[right_hand] fell below min_score. Needs a stamped '
-    'demonstration index.'))
 def test_figure8_live_equals_offline(ros_graph) -> None:
     offline = json.loads(ros_graph.run('ts_select', str(BAG), '--json', check=True,
                                        timeout=120.0).stdout)
@@ -107,16 +102,15 @@ def test_figure8_live_equals_offline(ros_graph) -> None:
                       timeout=40.0)
     time.sleep(3.0)
     play = ros_graph.run('bag_play', str(BAG), '--wait-for-subscribers', '/mocap/markers',
-                         '/demonstration/index', timeout=120.0)
+                         '/demonstration/boundary', timeout=120.0)
     assert play.returncode == 0, play.stderr
     ros_graph.wait_log('selector', 'from 2 demonstrations', timeout=30.0)
     time.sleep(2.0)  # a late cost trace re-runs the selection: take the last one
     scores_msg, selection_msg = _latest(ros_graph.env)
     logs = '\n'.join(ros_graph.processes[n].log() for n in ('pool', 'selector'))
-    # the same task spaces; their order is the rank, which near-equal scores may swap: live
-    # segments hands and costs by the index as they arrive, and a frame at an index change can
-    # land on either side (docs/selector.md, known limits)
-    assert sorted(selection_from_message(selection_msg)) == sorted(offline['selected']), logs
+    # the bag's stamped /demonstration/boundary: hands and costs are cut by their stamps, so
+    # the same frames as offline, whatever the arrival order
+    assert selection_from_message(selection_msg) == offline['selected'], logs
     live = scores_from_message(scores_msg)
     worst = 0.0
     for entry in offline['task_spaces']:
@@ -128,6 +122,5 @@ def test_figure8_live_equals_offline(ros_graph) -> None:
                 continue
             worst = max(worst, abs(got[key] - value) / max(abs(value), 1e-12))
     print(f'figure8 live vs offline: worst relative score difference {worst:.3g}')
-    # measured 8.7e-10 when every frame lands in its demonstration (costs travel as 6
-    # significant digits); 2.4e-3 in a loaded run; a lost boundary frame costs a few per cent
-    assert worst <= 0.02, worst
+    # measured 8.7e-10 (the costs travel as 6 significant digits)
+    assert worst <= 1e-6, worst

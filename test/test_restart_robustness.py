@@ -144,5 +144,6 @@ def test_pool_restarted_without_state_loses_the_earlier_demonstrations(
     ros_graph.start('pool_restarted', 'pool')
     ros_graph.wait_log('pool_restarted', 'pool ready')
     ros_graph.wait_log('pool_restarted', 'demonstration 2 closed', timeout=30)
+    ros_graph.wait_log('pool_restarted', 'pool published: ', timeout=10)
     log = ros_graph.processes['pool_restarted'].log()
     assert 'pool published: 1 demonstrations' in log, log

@@ -7,7 +7,7 @@ rosbag2_bagfile_information:
     nanoseconds: 39020000000
   starting_time:
     nanoseconds_since_epoch: 1000000000
-  message_count: 3906
+  message_count: 3910
   topics_with_message_count:
   - topic_metadata:
       name: /mocap/markers
@@ -53,6 +53,28 @@ rosbag2_bagfile_information:
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_b6578ded3c58c626cfe8d1a6fb6e04f706f97e9f03d2727c9ff4e74b1cef0deb
     message_count: 4
+  - topic_metadata:
+      name: /demonstration/boundary
+      type: std_msgs/msg/Header
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 10
+        reliability: reliable
+        durability: transient_local
+        deadline:
+          sec: 2147483647
+          nsec: 4294967295
+        lifespan:
+          sec: 2147483647
+          nsec: 4294967295
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 2147483647
+          nsec: 4294967295
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_f49fb3ae2cf070f793645ff749683ac6b06203e41c891e17701b1cb597ce6a01
+    message_count: 4
   compression_format: ''
   compression_mode: ''
   files:
@@ -61,7 +83,7 @@ rosbag2_bagfile_information:
       nanoseconds_since_epoch: 1000000000
     duration:
       nanoseconds: 39020000000
-    message_count: 3906
+    message_count: 3910
   custom_data:
     ts_rosbag.state: complete
   ros_distro: jazzy

@@ -7,7 +7,7 @@ rosbag2_bagfile_information:
     nanoseconds: 18633333333
   starting_time:
     nanoseconds_since_epoch: 1767225600000000000
-  message_count: 1969
+  message_count: 1978
   topics_with_message_count:
   - topic_metadata:
       name: /stereo/left/image_raw/compressed
@@ -163,6 +163,28 @@ rosbag2_bagfile_information:
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_86cb8800b6fb05b5eff1abd7a56f62a5641d3ae9a1c29e78e67e704f1d067dcf
     message_count: 280
+  - topic_metadata:
+      name: /demonstration/boundary
+      type: std_msgs/msg/Header
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 10
+        reliability: reliable
+        durability: transient_local
+        deadline:
+          sec: 2147483647
+          nsec: 4294967295
+        lifespan:
+          sec: 2147483647
+          nsec: 4294967295
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 2147483647
+          nsec: 4294967295
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_f49fb3ae2cf070f793645ff749683ac6b06203e41c891e17701b1cb597ce6a01
+    message_count: 9
   compression_format: ''
   compression_mode: ''
   files:
@@ -171,7 +193,7 @@ rosbag2_bagfile_information:
       nanoseconds_since_epoch: 1767225600000000000
     duration:
       nanoseconds: 18633333333
-    message_count: 1969
+    message_count: 1978
   custom_data:
     ts_rosbag.state: complete
   ros_distro: jazzy

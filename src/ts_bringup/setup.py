@@ -27,6 +27,7 @@ setup(
             'bag_record = ts_bringup.bag_record_node:main',
             'ts_graph_wait = ts_bringup.graph_wait_node:main',
             'report = ts_bringup.report:main',
+            'bag_add_boundaries = ts_bringup.bag_boundaries:main',
         ],
     },
 )

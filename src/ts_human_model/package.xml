@@ -14,6 +14,7 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>ts_rosbag</exec_depend>
   <exec_depend>ts_tracker</exec_depend>
+  <exec_depend>ts_pool</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 

@@ -13,6 +13,7 @@
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>ts_tracker</exec_depend>
+  <exec_depend>ts_pool</exec_depend>
   <exec_depend>ts_rosbag</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>

@@ -31,11 +31,18 @@ def write_recording_bag(recording: MocapRecording, out: str, start_s: float = 1.
     """Write ``recording`` as a bag at ``out``; returns the number of marker messages.
 
     ``demonstration_spans`` is a list of (index, first frame, end frame) written to
-    ``/demonstration/index`` (index at the first frame, -1 at the end frame).
+    ``/demonstration/boundary`` (stamped) and ``/demonstration/index`` (index at the first frame,
+    -1 at the end frame).
     """
     from std_msgs.msg import Int32
 
-    from ts_rosbag import BagWriter
+    from ts_pool.conversions import (
+        BOUNDARY_DEPTH,
+        BOUNDARY_TOPIC,
+        BOUNDARY_TYPE,
+        boundary_message,
+    )
+    from ts_rosbag import BagWriter, QosSpec
 
     from .conversions import frame_to_markers
 
@@ -51,10 +58,13 @@ def write_recording_bag(recording: MocapRecording, out: str, start_s: float = 1.
         writer.add_topic(MARKERS_TOPIC, 'visualization_msgs/msg/MarkerArray', 'reliable')
         if spans:
             writer.add_topic(INDEX_TOPIC, 'std_msgs/msg/Int32', 'latched')
+            writer.add_topic(BOUNDARY_TOPIC, BOUNDARY_TYPE,
+                             QosSpec(durability='transient_local', depth=BOUNDARY_DEPTH))
         for k in range(recording.n_frames + 1):
             t = start_s + k / recording.rate_hz
             t_ns = round(t * 1e9)
             if k in events:
+                writer.write(BOUNDARY_TOPIC, t_ns, boundary_message(t_ns, events[k]))
                 writer.write(INDEX_TOPIC, t_ns, Int32(data=int(events[k])))
             if k == recording.n_frames:
                 break

@@ -3,9 +3,13 @@
 
 /human_model/hands carries the model's hands as the pool objects ``left_hand``/``right_hand`` in
 the ``/tracker/objects`` layout (``pipeline.hand_observations``, the offline path's function);
-a frame whose solution is held (too few markers) publishes no hands, and neither does a frame
-between demonstrations (latest /demonstration/index negative): the pool segments by the index as
-it arrives, and hands of the previous pose computed late must not open the next demonstration.
+a frame whose solution is held (too few markers) publishes no hands. With a stamped
+``/demonstration/boundary`` the speed filter and warm start are reset at the first marker frame
+stamped at or after a demonstration's start boundary (as the offline path starts every
+demonstration afresh), and hands and costs are published for every frame: the pool and selector
+cut them by their stamps. With only the unstamped ``/demonstration/index``, the reset happens when
+the index arrives and no hands are published between demonstrations (the pool then cuts by
+arrival order, and hands of the previous pose computed late must not open the next one).
 
 Thin wrapper around :class:`ts_human_model.pipeline.HumanModelPipeline` (the offline tools call
 the same code). A malformed marker message or one whose labels do not match the marker map is
@@ -15,6 +19,8 @@ and is flagged (costs status level WARN).
 
 from __future__ import annotations
 
+import bisect
+import math
 import sys
 
 import rclpy
@@ -24,9 +30,11 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Int32
+from std_msgs.msg import Header, Int32
 from visualization_msgs.msg import MarkerArray
 
+from ts_pool.conversions import boundary_from_message
+from ts_pool.errors import PoolError
 from ts_tracker.conversions import observations_to_markers
 
 from .conversions import costs_to_diagnostics, joint_state, markers_to_frame
@@ -79,6 +87,13 @@ class HumanModelNode(Node):
         # the index first: when both are ready the executor takes them in creation order, and a
         # bag logs an index change before the marker frame of the same instant
         self.create_subscription(Int32, '/demonstration/index', self._on_index_message, latched)
+        self._boundary_sub = self.create_subscription(
+            Header, '/demonstration/boundary', self._on_boundary,
+            QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self._starts: list[tuple[float, int]] = []  # stamped boundaries not reached yet
+        self._stamped = False
+        self._last_t = -math.inf
         # a deep queue (10 s at 100 Hz): a busy machine delays frames instead of dropping them
         self._markers = self.create_subscription(
             MarkerArray, '/mocap/markers', self.on_markers,
@@ -107,7 +122,32 @@ class HumanModelNode(Node):
             else:
                 self.on_markers(msg)
 
+    def _on_boundary(self, msg: Header) -> None:
+        try:
+            stamp, index = boundary_from_message(msg)
+        except PoolError as err:
+            self.get_logger().warning(f'dropped /demonstration/boundary message: {err}',
+                                      throttle_duration_sec=5.0)
+            return
+        self._stamped = True
+        if stamp > self._last_t:  # not a late joiner's history of what was processed
+            bisect.insort(self._starts, (stamp, index))
+
+    def _take_boundaries(self) -> None:
+        """Boundaries already received but not yet taken by the executor: a bag or sim sends
+        a boundary before the marker frame of the same instant, on another topic."""
+        sub = self._boundary_sub
+        while True:
+            with sub.handle:
+                taken = sub.handle.take_message(sub.msg_type, sub.raw)
+            if taken is None:
+                return
+            self._on_boundary(taken[0])
+
     def _on_index_message(self, msg: Int32, info: object) -> None:
+        self._take_boundaries()
+        if self._stamped:
+            return  # the stamped boundaries decide
         later = self._drain_markers(_source_ns(info))
         self.on_index(msg)
         for frame in later:
@@ -121,6 +161,12 @@ class HumanModelNode(Node):
     def on_markers(self, msg: MarkerArray) -> None:
         try:
             t, labels, positions = markers_to_frame(msg)
+            self._take_boundaries()
+            while self._starts and self._starts[0][0] <= t:
+                _, index = self._starts.pop(0)
+                if index != self._index:
+                    self.on_index(Int32(data=index))
+            self._last_t = max(self._last_t, t)
             result = self.pipeline.process(t, labels, positions)
         except HumanModelError as err:
             self.get_logger().warning(f'dropped a /mocap/markers message: {err}',
@@ -134,7 +180,7 @@ class HumanModelNode(Node):
         self.joint_pub.publish(joint_state(t, self.pipeline.model.joint_names,
                                            self.pipeline.model.angles(result.ik.q)))
         self.costs_pub.publish(costs_to_diagnostics(t, result.costs, result.held))
-        if not result.held and (self._index is None or self._index >= 0):
+        if not result.held and (self._stamped or self._index is None or self._index >= 0):
             positions, orientations = hand_observations(self.pipeline.model, collect([result]),
                                                         data=self._hand_data)
             self.hands_pub.publish(observations_to_markers(

@@ -1,13 +1,17 @@
 """Offline processing of mocap bags (the same pipeline as the ``human_model`` node).
 
-A bag's ``/mocap/markers`` frames are cut into demonstrations by ``/demonstration/index``
-(number >= 0 while one runs, -1 between); without that topic the whole bag is demonstration 0.
+A bag's ``/mocap/markers`` frames are cut into demonstrations by their stamps at the bag's
+``/demonstration/boundary`` stamps or, in a bag without them, by ``/demonstration/index`` (number
+>= 0 while one runs, -1 between) in log-time order; without either topic the whole bag is
+demonstration 0.
 """
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,6 +22,7 @@ from .pipeline import HumanModelPipeline, SequenceResult, collect, hand_observat
 
 MARKERS_TOPIC = '/mocap/markers'
 INDEX_TOPIC = '/demonstration/index'
+BOUNDARY_TOPIC = '/demonstration/boundary'
 
 
 @dataclass
@@ -49,20 +54,25 @@ def read_mocap_bag(path: str | Path) -> list[MocapFrames]:
             if MARKERS_TOPIC not in bag.topics:
                 raise HumanModelError(f'{path}: no {MARKERS_TOPIC} topic (topics: '
                                       f'{", ".join(sorted(bag.topics))})')
-            segmented = INDEX_TOPIC in bag.topics
+            boundaries = _boundaries(bag, typestore) if BOUNDARY_TOPIC in bag.topics else None
+            segmented = boundaries is not None or INDEX_TOPIC in bag.topics
             current: int | None = None if segmented else 0
             demos: dict[int, MocapFrames] = {}
-            for topic, _t, cdr, msgtype in bag.raw_messages([MARKERS_TOPIC, INDEX_TOPIC]):
+            wanted = [MARKERS_TOPIC] if boundaries is not None else [MARKERS_TOPIC, INDEX_TOPIC]
+            for topic, _t, cdr, msgtype in bag.raw_messages(wanted):
                 msg = typestore.deserialize_cdr(cdr, msgtype)
                 if topic == INDEX_TOPIC:
                     current = int(msg.data) if msg.data >= 0 else None
-                    continue
-                if current is None:
                     continue
                 try:
                     t, labels, xyz = markers_to_frame(msg)
                 except HumanModelError:
                     continue  # an empty frame: nothing visible
+                if boundaries is not None:
+                    k = bisect.bisect_right(boundaries, t, key=lambda b: b[0])
+                    current = boundaries[k - 1][1] if k and boundaries[k - 1][1] >= 0 else None
+                if current is None:
+                    continue
                 frames = demos.setdefault(current, MocapFrames(current, [], [], []))
                 frames.times.append(t)
                 frames.labels.append(labels)
@@ -72,6 +82,20 @@ def read_mocap_bag(path: str | Path) -> list[MocapFrames]:
     if not demos:
         raise HumanModelError(f'{path}: no /mocap/markers frame inside a demonstration')
     return [demos[k] for k in sorted(demos)]
+
+
+def _boundaries(bag: Any, typestore: Any) -> list[tuple[float, int]]:
+    """The bag's ``/demonstration/boundary`` messages as (stamp_s, index), sorted by stamp."""
+    from ts_pool.conversions import boundary_from_message
+    from ts_pool.errors import PoolMessageError
+
+    out = []
+    for _topic, _t, cdr, msgtype in bag.raw_messages([BOUNDARY_TOPIC]):
+        try:
+            out.append(boundary_from_message(typestore.deserialize_cdr(cdr, msgtype)))
+        except PoolMessageError as err:
+            raise HumanModelError(str(err)) from None
+    return sorted(out)
 
 
 def process_frames(frames: MocapFrames, pipeline: HumanModelPipeline) -> SequenceResult:

@@ -43,22 +43,110 @@ def test_segmenter_cuts_by_index_and_votes_salient() -> None:
     seg = Segmenter()
     obs = {'red': (np.zeros(3), UP)}
     seg.observe(0.0, obs)  # before any index: ignored
-    assert seg.index(0) is None
+    assert seg.index(0) == []
     seg.salient('red')
     for k in range(5):
         seg.observe(0.1 * (k + 1), obs)
     seg.salient('green')
     seg.observe(0.6, obs)
-    closed = seg.index(-1)
-    assert closed is not None and closed.index == 0
+    assert seg.current_index == 0 and seg.current_length == 6
+    [closed] = seg.index(-1)
+    assert closed.index == 0
     assert closed.times.size == 6 and closed.salient == 'red'
     seg.observe(0.7, obs)  # between demonstrations: ignored
     seg.index(1)
     seg.observe(0.8, obs)
     seg.observe(0.8, obs)  # not newer: ignored
-    last = seg.finish()
-    assert last is not None and last.index == 1 and last.times.size == 1
+    [last] = seg.finish()
+    assert last.index == 1 and last.times.size == 1
     assert last.salient == 'green'
+
+
+def _stamped_events(rng: np.random.Generator | None) -> list[tuple]:
+    """Three demonstrations at 10 Hz with stamped boundaries, from two sources; with ``rng``
+    every event arrives up to 0.35 s (stamp time) late, so frames overtake boundaries."""
+    events: list[tuple] = []
+    starts, ends = (0.25, 2.05, 4.0), (1.5, 3.3, 5.05)
+    for j, (s, e) in enumerate(zip(starts, ends, strict=True)):
+        events.append((s, 'boundary', j))
+        events.append((e, 'boundary', -1))
+    for k in range(56):
+        t = 0.1 * k
+        events.append((t, 'frame', 'tracker', {'red': (np.array([t, 0.0, 0.0]), UP)}))
+        if k % 2:
+            events.append((t + 0.001, 'frame', 'hands', {'left_hand': (np.array([0, t, 0.0]),
+                                                                      UP)}))
+    if rng is None:
+        return sorted(events, key=lambda e: e[0])
+    late = rng.uniform(0.0, 0.35, len(events))
+    # within one source (topic) the order is kept, as DDS keeps it
+    by_source: dict[str, list[float]] = {}
+    arrival = []
+    for e, d in zip(events, late, strict=True):
+        key = e[2] if e[1] == 'frame' else 'boundary'
+        t = max(e[0] + d, *by_source.get(key, [-1.0]))
+        by_source.setdefault(key, []).append(t)
+        arrival.append(t)
+    return [e for _, e in sorted(zip(arrival, events, strict=True), key=lambda p: p[0])]
+
+
+def _feed(events: list[tuple]) -> list[RawDemonstration]:
+    seg = Segmenter()
+    out: list[RawDemonstration] = []
+    for event in events:
+        if event[1] == 'boundary':
+            out += seg.boundary(event[0], event[2])
+        else:
+            out += seg.observe(event[0], event[3], source=event[2])
+    return out + seg.finish()
+
+
+def test_segmenter_with_stamped_boundaries_ignores_the_arrival_order() -> None:
+    reference = _feed(_stamped_events(None))
+    assert [d.index for d in reference] == [0, 1, 2]
+    first = reference[0]
+    assert first.times[0] == pytest.approx(0.3) and first.times[-1] == pytest.approx(1.4)
+    assert first.objects == ['left_hand', 'red']
+    for seed in range(20):
+        shuffled = _feed(_stamped_events(np.random.default_rng(seed)))
+        assert [d.index for d in shuffled] == [0, 1, 2], seed
+        for a, b in zip(reference, shuffled, strict=True):
+            assert np.array_equal(a.times, b.times), seed
+            for name in a.positions:
+                assert np.array_equal(a.positions[name], b.positions[name], equal_nan=True)
+
+
+def test_segmenter_hands_out_a_demonstration_once_every_source_passed_its_end() -> None:
+    seg = Segmenter()
+    obs = {'red': (np.zeros(3), UP)}
+    assert seg.boundary(1.0, 0) == []
+    seg.observe(1.1, obs, 'a')
+    seg.observe(1.1, obs, 'b')
+    assert seg.boundary(2.0, -1) == []  # ended, but frames before 2.0 may still come
+    assert seg.pending_ends == 1
+    seg.observe(1.9, obs, 'a')
+    assert seg.observe(2.1, obs, 'a') == []  # source b may still send frames before 2.0
+    [demo] = seg.observe(2.2, obs, 'b')
+    assert demo.times.tolist() == [1.1, 1.9]
+    seg.observe(1.95, obs, 'c')  # after its demonstration was handed out: late
+    assert seg.late_frames == 1
+    seg.boundary(3.0, 1)
+    seg.observe(3.1, obs, 'a')
+    seg.boundary(4.0, -1)
+    [forced] = seg.close_ended()  # the grace time ran out
+    assert forced.index == 1 and forced.times.tolist() == [3.1]
+
+
+def test_segmenter_prefers_stamped_boundaries_over_the_unstamped_index() -> None:
+    seg = Segmenter()
+    obs = {'red': (np.zeros(3), UP)}
+    seg.index(0)
+    seg.observe(0.5, obs)
+    seg.boundary(0.4, 0)
+    seg.observe(0.6, obs)
+    assert seg.index(-1) == []  # ignored: stamped boundaries came
+    [demo] = seg.boundary(0.55, -1)  # the frame at 0.6 shows that 0.5 was the last
+    assert demo.times.tolist() == [0.5]
 
 
 def test_resample_uniform_grid_and_short_gap_interpolated() -> None:

@@ -19,18 +19,54 @@ from std_msgs.msg import Header, String
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from visualization_msgs.msg import MarkerArray
 
-from ts_tracker.conversions import markers_to_observations
+from ts_tracker.conversions import markers_to_observations, stamp_to_seconds
 
 from .demonstration import Observation
 from .errors import PoolMessageError
 from .pool import PoolDemonstration, TaskSpacePool, task_spaces_from_description
 
 FRAME_PREFIX = 'demonstration/'
+BOUNDARY_TOPIC = '/demonstration/boundary'
+BOUNDARY_TYPE = 'std_msgs/msg/Header'
+BOUNDARY_DEPTH = 10  # latched: a late joiner gets the recent boundaries, not only the last
 
 
 def tracker_objects(msg: MarkerArray) -> tuple[float, dict[str, Observation]]:
     """``/tracker/objects`` -> (stamp_s, {name: (position, quaternion)}) (ts_tracker layout)."""
     return markers_to_observations(msg)
+
+
+def boundary_message(stamp_ns: int, index: int) -> Header:
+    """``/demonstration/boundary``: demonstration ``index`` (-1: none) runs from ``stamp_ns``
+    (the clock of the image and marker stamps) on."""
+    stamp_ns = int(stamp_ns)
+    header = Header(frame_id=f'{FRAME_PREFIX}{int(index) if index >= 0 else -1}')
+    header.stamp.sec, header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
+    return header
+
+
+def boundary_from_message(msg: Header) -> tuple[float, int]:
+    """``/demonstration/boundary`` -> (stamp_s, index); PoolMessageError if malformed."""
+    frame = str(msg.frame_id)
+    if not frame.startswith(FRAME_PREFIX):
+        raise PoolMessageError(f'demonstration boundary frame_id {frame!r} is not '
+                               f"'{FRAME_PREFIX}<index>'")
+    try:
+        index = int(frame[len(FRAME_PREFIX):])
+    except ValueError:
+        raise PoolMessageError(f'demonstration boundary frame_id {frame!r}: the index is not '
+                               'an integer') from None
+    stamp = stamp_to_seconds(msg.stamp)
+    if stamp <= 0:
+        raise PoolMessageError('demonstration boundary without a time stamp')
+    return float(stamp), index
+
+
+def log_time_seconds(t_ns: int) -> float:
+    """A bag log time (ns) in seconds, computed as message stamps are (``stamp_to_seconds``),
+    so that a frame stamped at a boundary's log time compares equal to it."""
+    sec, nanosec = divmod(int(t_ns), 1_000_000_000)
+    return float(sec) + 1e-9 * float(nanosec)
 
 
 def seconds_to_duration(t: float) -> Duration:

@@ -1,19 +1,24 @@
-"""Raw demonstrations R_j (eq. 2) and their segmentation by ``/demonstration/index``.
+"""Raw demonstrations R_j (eq. 2) and their segmentation into demonstrations.
 
 A raw demonstration holds, per object, positions (world, metres) and orientations (quaternion
 x, y, z, w whose local z axis is the principal axis) at the observation times; NaN marks a
-sample in which the object was not seen. Segmentation is by arrival order: every observation
-belongs to the demonstration whose index was the latest one announced before it; index -1 (or any
-negative number) means "between demonstrations". The same :class:`Segmenter` is fed by the pool
-node (message callbacks) and by the offline path (bag messages in log-time order), so both cut the
-same segments.
+sample in which the object was not seen. Segmentation is by time stamps where the boundaries are
+stamped (``/demonstration/boundary``, or a bag's ``/demonstration/index`` at its log time): every
+observation belongs to the demonstration whose boundary is the latest at or before its stamp.
+Only a live, unstamped ``/demonstration/index`` cuts by arrival order. Index -1 (or any negative
+number) means "between demonstrations". The same :class:`Segmenter` is fed by the pool node
+(message callbacks) and by the offline path (bag messages in log-time order); with stamped
+boundaries both cut the same segments whatever the arrival order.
 """
 
 from __future__ import annotations
 
+import bisect
+import math
 from collections import Counter
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import Generic, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -46,77 +51,260 @@ class RawDemonstration:
         )
 
 
+T = TypeVar('T')
+
+
 @dataclass
-class _OpenSegment:
-    index: int
-    times: list[float] = field(default_factory=list)
-    frames: list[dict[str, Observation]] = field(default_factory=list)
-    salient_per_frame: list[str | None] = field(default_factory=list)
+class _Boundary:
+    stamp: float
+    index: int  # >= 0 starts demonstration ``index``, < 0 ends the running one
+    complete: bool = False  # unstamped: every item before ``stamp`` has arrived already
+
+
+class BoundaryCutter(Generic[T]):
+    """Assigns stamped items to demonstrations by stamped boundaries.
+
+    A boundary ``(stamp, n)`` says: from ``stamp`` on (same clock as the items' stamps),
+    demonstration ``n`` runs (``n < 0``: none). Item ``(t, x)`` belongs to demonstration ``n`` if
+    the latest boundary at or before ``t`` started ``n``, whatever the order in which items and
+    boundaries arrive: DDS keeps the order within one topic only, so a frame may arrive before
+    the boundary that precedes it or after the one that follows it. A demonstration is handed out
+    by :meth:`ready` once its end boundary is known and every source has delivered an item
+    stamped at or after that end (its items are then complete), or when forced (a grace time, the
+    end of a bag). Items between demonstrations are kept for ``reorder_window_s`` of stamp time
+    in case a late start boundary claims them; items older than the last handed-out end are
+    late and counted in :attr:`late`.
+    """
+
+    def __init__(self, reorder_window_s: float = 2.0) -> None:
+        self._window = float(reorder_window_s)
+        self._bounds: list[_Boundary] = []
+        self._items: list[tuple[float, str, T]] = []
+        self._newest: dict[str, float] = {}
+        self._closed_until = -math.inf
+        self.late = 0
+        self.stamped = False
+
+    @property
+    def newest(self) -> float:
+        """The newest item stamp of any source (-inf before the first item)."""
+        return max(self._newest.values(), default=-math.inf)
+
+    @property
+    def open_index(self) -> int | None:
+        """Demonstration of the latest boundary, None between demonstrations."""
+        if not self._bounds or self._bounds[-1].index < 0:
+            return None
+        return self._bounds[-1].index
+
+    @property
+    def pending_ends(self) -> int:
+        """Demonstrations whose end boundary is known but which are not handed out yet."""
+        return sum(1 for a, _ in zip(self._bounds, self._bounds[1:], strict=False)
+                   if a.index >= 0)
+
+    def open_length(self) -> int:
+        """Items of the open demonstration (stamped at or after its start)."""
+        index = self.open_index
+        if index is None:
+            return 0
+        start = self._bounds[-1].stamp
+        return len(self._items) - bisect.bisect_left(self._items, start, key=lambda e: e[0])
+
+    def boundary(self, stamp_s: float, index: int) -> None:
+        """A stamped boundary: demonstration ``index`` (< 0: none) from ``stamp_s`` on. The
+        first one makes the cutter ignore unstamped changes (a source that publishes both)."""
+        if not self.stamped:
+            self._bounds = [b for b in self._bounds if not b.complete]
+            self.stamped = True
+        self._insert(float(stamp_s), index, complete=False)
+
+    def index(self, index: int) -> None:
+        """An unstamped index change (a live ``/demonstration/index``): a boundary just after the
+        newest item so far, so later arrivals belong to ``index``; ignored once stamped
+        boundaries came."""
+        if not self.stamped:
+            self._insert(math.nextafter(self.newest, math.inf), index, complete=True)
+
+    def _insert(self, stamp_s: float, index: int, complete: bool) -> None:
+        if math.isnan(stamp_s) or stamp_s < self._closed_until:
+            return  # inside a demonstration already handed out (a late joiner's history)
+        index = int(index) if index >= 0 else -1
+        k = bisect.bisect_left(self._bounds, stamp_s, key=lambda b: b.stamp)
+        if k < len(self._bounds) and self._bounds[k].stamp == stamp_s:
+            self._bounds[k] = _Boundary(stamp_s, index, complete)
+        else:
+            self._bounds.insert(k, _Boundary(stamp_s, index, complete))
+        # a repeated announcement of the running state is no boundary
+        merged = [self._bounds[0]]
+        for b in self._bounds[1:]:
+            if b.index == merged[-1].index:
+                merged[-1].complete |= b.complete
+                continue
+            merged.append(b)
+        self._bounds = merged
+
+    def add(self, stamp_s: float, item: T, source: str = '') -> bool:
+        """One stamped item; False if it is dropped (not finite, late, or not newer than the
+        last item of the same source)."""
+        stamp_s = float(stamp_s)
+        if not math.isfinite(stamp_s):
+            return False
+        if stamp_s <= self._newest.get(source, -math.inf):
+            return False
+        self._newest[source] = stamp_s
+        if stamp_s < self._closed_until:
+            self.late += 1
+            return False
+        bisect.insort(self._items, (stamp_s, source, item), key=lambda e: e[0])
+        return True
+
+    def ready(self, force: bool = False) -> list[tuple[int, list[tuple[float, str, T]]]]:
+        """The demonstrations that are complete (all ended ones if ``force``), in stamp order,
+        each as ``(index, [(stamp, source, item), ...])``; empty ones are left out."""
+        out: list[tuple[int, list[tuple[float, str, T]]]] = []
+        while len(self._bounds) >= 2:
+            start, end = self._bounds[0], self._bounds[1]
+            if start.index >= 0:
+                complete = (force or end.complete
+                            or all(t >= end.stamp for t in self._newest.values()))
+                if not complete:
+                    break
+                lo = bisect.bisect_left(self._items, start.stamp, key=lambda e: e[0])
+                hi = bisect.bisect_left(self._items, end.stamp, key=lambda e: e[0])
+                if hi > lo:
+                    out.append((start.index, self._items[lo:hi]))
+                del self._items[:hi]
+                self._closed_until = end.stamp
+            self._bounds.pop(0)
+        self._prune()
+        return out
+
+    def finish(self) -> list[tuple[int, list[tuple[float, str, T]]]]:
+        """Everything, including the open demonstration (end of the stream)."""
+        out = self.ready(force=True)
+        if self._bounds and self._bounds[0].index >= 0:
+            start = self._bounds[0]
+            lo = bisect.bisect_left(self._items, start.stamp, key=lambda e: e[0])
+            if lo < len(self._items):
+                out.append((start.index, self._items[lo:]))
+        self._items = []
+        self._bounds = self._bounds[-1:] if self._bounds and self._bounds[-1].index < 0 else []
+        self._closed_until = max(self._closed_until, self.newest)
+        return out
+
+    def _prune(self) -> None:
+        """Forget items no start boundary can still claim: before the first pending start, and
+        older than the reorder window."""
+        keep_from = self.newest - self._window
+        for b in self._bounds:
+            if b.index >= 0:
+                keep_from = min(keep_from, b.stamp)
+                break
+        k = bisect.bisect_left(self._items, keep_from, key=lambda e: e[0])
+        if k:
+            del self._items[:k]
 
 
 class Segmenter:
-    """Cuts a stream of observations into raw demonstrations by ``/demonstration/index``.
+    """Cuts a stream of object observations into raw demonstrations.
 
-    Feed :meth:`index`, :meth:`salient` and :meth:`observe` in arrival order; :meth:`index`
-    returns the demonstration closed by the change (or None), :meth:`finish` closes the open one.
-    The salient object of a demonstration is the one announced as salient when its first frame
-    arrives: the teacher shakes the object before demonstrating (paper V-A), and during the
-    movement the saliency of another object may rise. If none was announced by then, the one
-    current in most frames of the demonstration (ties: the first).
+    Two kinds of boundary, fed in arrival order: stamped ones (:meth:`boundary`, from
+    ``/demonstration/boundary`` or, offline, a bag's ``/demonstration/index`` at its log time),
+    which cut by the frames' own stamps whatever the arrival order (:class:`BoundaryCutter`), and
+    unstamped ones (:meth:`index`, a live ``/demonstration/index``), which cut by arrival order:
+    a frame belongs to the index announced latest before it arrived. Once a stamped boundary has
+    been seen, unstamped ones are ignored (a source that publishes both). Every event returns the
+    demonstrations it completes.
+
+    The salient object of a demonstration is the one announced as salient (arrival order) when
+    its first frame arrived: the teacher shakes the object before demonstrating (paper V-A), and
+    during the movement the saliency of another object may rise. If none was announced by then,
+    the one current in most frames of the demonstration (ties: the first).
     """
 
-    def __init__(self) -> None:
-        self._open: _OpenSegment | None = None
+    def __init__(self, reorder_window_s: float = 2.0) -> None:
+        self._cutter: BoundaryCutter[tuple[dict[str, Observation], str | None]] = (
+            BoundaryCutter(reorder_window_s))
         self._salient: str | None = None
 
     @property
     def current_index(self) -> int | None:
         """Index of the demonstration being recorded, None between demonstrations."""
-        return None if self._open is None else self._open.index
+        return self._cutter.open_index
 
     @property
     def current_length(self) -> int:
         """Number of observation frames in the open demonstration."""
-        return 0 if self._open is None else len(self._open.times)
+        return self._cutter.open_length()
+
+    @property
+    def pending_ends(self) -> int:
+        """Ended demonstrations still waiting for their last frames."""
+        return self._cutter.pending_ends
+
+    @property
+    def late_frames(self) -> int:
+        """Frames dropped because their demonstration had been handed out already."""
+        return self._cutter.late
 
     def salient(self, name: str) -> None:
         """A ``/attention/salient_object`` value ('' = none)."""
         self._salient = name.strip() or None
 
-    def index(self, index: int) -> RawDemonstration | None:
-        """A ``/demonstration/index`` value; returns the demonstration it closes, if any."""
-        if self._open is not None and self._open.index == index:
-            return None
-        closed = self.finish()
-        if index >= 0:
-            self._open = _OpenSegment(index=index)
-        return closed
+    def boundary(self, stamp_s: float, index: int) -> list[RawDemonstration]:
+        """A stamped boundary: demonstration ``index`` (< 0: none) from ``stamp_s`` on."""
+        self._cutter.boundary(stamp_s, index)
+        return self._take(self._cutter.ready())
 
-    def observe(self, stamp_s: float, observations: Mapping[str, Observation]) -> None:
-        """One ``/tracker/objects`` frame; ignored between demonstrations and if not newer."""
-        seg = self._open
-        if seg is None or not np.isfinite(stamp_s):
-            return
-        if seg.times and stamp_s <= seg.times[-1]:
-            return
-        seg.times.append(float(stamp_s))
-        seg.frames.append(dict(observations))
-        seg.salient_per_frame.append(self._salient)
+    def index(self, index: int) -> list[RawDemonstration]:
+        """An unstamped ``/demonstration/index`` value (ignored once stamped boundaries came)."""
+        self._cutter.index(index)
+        return self._take(self._cutter.ready())
 
-    def finish(self) -> RawDemonstration | None:
-        """Close the open demonstration (end of stream); None if there is none or it is empty."""
-        seg = self._open
-        self._open = None
-        if seg is None or not seg.times:
-            return None
-        salient = seg.salient_per_frame[0]
-        if salient is None:
-            votes = Counter(v for v in seg.salient_per_frame if v is not None)
-            if votes:
-                best = max(votes.values())
-                salient = next(v for v in seg.salient_per_frame
-                               if v is not None and votes[v] == best)
-        return frames_to_demonstration(seg.index, seg.times, seg.frames, salient)
+    def observe(self, stamp_s: float, observations: Mapping[str, Observation],
+                source: str = '') -> list[RawDemonstration]:
+        """One ``/tracker/objects``-layout frame from topic ``source``."""
+        self._cutter.add(stamp_s, (dict(observations), self._salient), source)
+        return self._take(self._cutter.ready()) if self._cutter.stamped else []
+
+    def close_ended(self) -> list[RawDemonstration]:
+        """Hand out every ended demonstration now (its last frames did not come in time)."""
+        return self._take(self._cutter.ready(force=True))
+
+    def finish(self) -> list[RawDemonstration]:
+        """Close everything, the open demonstration too (end of the stream)."""
+        return self._take(self._cutter.finish())
+
+    @staticmethod
+    def _take(segments: list[tuple[int, list[tuple[float, str, tuple[dict[str, Observation],
+                                                                     str | None]]]]],
+              ) -> list[RawDemonstration]:
+        demos = []
+        for index, items in segments:
+            times: list[float] = []
+            frames: list[dict[str, Observation]] = []
+            salients: list[str | None] = []
+            for t, _source, (observations, salient) in items:
+                if times and t == times[-1]:  # two sources at one instant: one frame
+                    frames[-1].update(observations)
+                    continue
+                times.append(t)
+                frames.append(dict(observations))
+                salients.append(salient)
+            demos.append(frames_to_demonstration(index, times, frames,
+                                                 _salient_of(salients)))
+        return demos
+
+
+def _salient_of(per_frame: list[str | None]) -> str | None:
+    if not per_frame or per_frame[0] is not None:
+        return per_frame[0] if per_frame else None
+    votes = Counter(v for v in per_frame if v is not None)
+    if not votes:
+        return None
+    best = max(votes.values())
+    return next(v for v in per_frame if v is not None and votes[v] == best)
 
 
 def frames_to_demonstration(

@@ -1,8 +1,12 @@
-"""``pool`` node: segments object observations by ``/demonstration/index`` and publishes the
+"""``pool`` node: segments object observations into demonstrations and publishes the
 task-space pool (``/task_space_pool/demonstrations``, ``/task_space_pool/description``).
 
-Every time a demonstration closes (index changes, or no observation for ``finalize_after_s``),
-the pool is rebuilt from all demonstrations so far and re-published (latched). Observations
+Demonstrations are cut by the stamped ``/demonstration/boundary`` where a source publishes it
+(frames are assigned by their own stamps, whatever the order in which topics arrive), otherwise
+by ``/demonstration/index`` in arrival order. A demonstration closes once every object topic has
+passed its end (or ``boundary_grace_s`` after its end boundary), or after ``finalize_after_s``
+without observations; the pool is then rebuilt from all demonstrations so far and re-published
+(latched). Observations
 come from every topic in ``object_topics`` (``/tracker/objects`` layout; by default the tracker's
 objects and the human model's hands, ``/human_model/hands``). Bad input is
 logged (throttled) and dropped; the node keeps running.
@@ -15,11 +19,11 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from std_msgs.msg import Int32, String
+from std_msgs.msg import Header, Int32, String
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
 
-from .conversions import pool_to_messages, tracker_objects
+from .conversions import boundary_from_message, pool_to_messages, tracker_objects
 from .demonstration import RawDemonstration, Segmenter
 from .errors import PoolError
 from .pool import PoolConfig, build_pool
@@ -58,12 +62,21 @@ class PoolNode(Node):
         self._finalize_after = float(param(
             'finalize_after_s', 0.0,
             'close an open demonstration after this long without observations (0: never)'))
+        self._grace = float(param(
+            'boundary_grace_s', 1.0,
+            'close a demonstration this long (wall time) after its end boundary even if an object '
+            'topic has not passed the end yet (s)'))
+        reorder = float(param(
+            'reorder_window_s', 2.0,
+            'frames between demonstrations kept this long (stamp time) for a late boundary (s)'))
         state_dir = str(param('state_dir', '',
                               'restart state folder: closed demonstrations are stored there and '
                               'reloaded at start (empty: memory only)'))
         self._config = PoolConfig(resample=ResampleConfig(dt, max_gap, min_dur),
                                   role_spaces=roles, objects=tuple(objects))
-        self._segmenter = Segmenter()
+        self._segmenter = Segmenter(reorder)
+        self._ended_at: rclpy.time.Time | None = None
+        self._late_reported = 0
         self._demos: list[RawDemonstration] = []
         self._last_observation = self.get_clock().now()
         self._pub_demos = self.create_publisher(
@@ -74,12 +87,18 @@ class PoolNode(Node):
             'topics with object observations in the /tracker/objects layout (MarkerArray, ns = '
             'object name): the tracker\'s objects and the human model\'s hands') if t]
         for topic in dict.fromkeys(topics):  # deep: frames keep coming while the pool is built
-            self.create_subscription(MarkerArray, topic, self._on_objects, RELIABLE_1000)
+            self.create_subscription(MarkerArray, topic,
+                                     lambda msg, topic=topic: self._on_objects(msg, topic),
+                                     RELIABLE_1000)
         self.create_subscription(String, '/attention/salient_object', self._on_salient,
                                  latched(1))
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
+        self.create_subscription(Header, '/demonstration/boundary', self._on_boundary,
+                                 latched(10))
+        timer = min(0.25, self._grace / 2)
         if self._finalize_after > 0:
-            self.create_timer(min(0.5, self._finalize_after / 2), self._on_timer)
+            timer = min(timer, self._finalize_after / 2)
+        self.create_timer(timer, self._on_timer)
         self._state: RestartState | None = None
         try:
             self._state = RestartState(state_dir) if state_dir else None
@@ -97,15 +116,22 @@ class PoolNode(Node):
         self.get_logger().info(f'pool ready (dt {dt} s, max gap {max_gap} s, objects from '
                                f'{", ".join(topics)})')
 
-    def _on_objects(self, msg: MarkerArray) -> None:
+    def _on_objects(self, msg: MarkerArray, topic: str) -> None:
         try:
             stamp, observations = tracker_objects(msg)
         except Exception as err:
-            self.get_logger().warning(f'dropped object observation message: {err}',
+            self.get_logger().warning(f'dropped object observation message on {topic}: {err}',
                                       throttle_duration_sec=5.0)
             return
         self._last_observation = self.get_clock().now()
-        self._segmenter.observe(stamp, observations)
+        self._add(self._segmenter.observe(stamp, observations, topic))
+        late = self._segmenter.late_frames
+        if late > self._late_reported:
+            self._late_reported = late
+            self.get_logger().warning(
+                f'{late} object frames so far arrived after their demonstration had closed '
+                f'(last on {topic}): a producer lags more than boundary_grace_s '
+                f'({self._grace} s); replay slower or raise it', throttle_duration_sec=5.0)
 
     def _on_salient(self, msg: String) -> None:
         self._segmenter.salient(msg.data)
@@ -113,28 +139,46 @@ class PoolNode(Node):
     def _on_index(self, msg: Int32) -> None:
         self._add(self._segmenter.index(int(msg.data)))
 
-    def _on_timer(self) -> None:
-        if self._segmenter.current_length == 0:
+    def _on_boundary(self, msg: Header) -> None:
+        try:
+            stamp, index = boundary_from_message(msg)
+        except PoolError as err:
+            self.get_logger().warning(f'dropped /demonstration/boundary message: {err}',
+                                      throttle_duration_sec=5.0)
             return
-        idle = (self.get_clock().now() - self._last_observation).nanoseconds * 1e-9
+        self._add(self._segmenter.boundary(stamp, index))
+
+    def _on_timer(self) -> None:
+        now = self.get_clock().now()
+        if self._segmenter.pending_ends:
+            if self._ended_at is None:
+                self._ended_at = now
+            elif (now - self._ended_at).nanoseconds * 1e-9 >= self._grace:
+                self._add(self._segmenter.close_ended())
+        if self._segmenter.pending_ends == 0:
+            self._ended_at = None
+        if self._finalize_after <= 0 or self._segmenter.current_length == 0:
+            return
+        idle = (now - self._last_observation).nanoseconds * 1e-9
         if idle >= self._finalize_after:
             index = self._segmenter.current_index
             self.get_logger().info(f'demonstration {index}: no observation for {idle:.1f} s, '
                                    'closing it')
             self._add(self._segmenter.finish())
 
-    def _add(self, demo: RawDemonstration | None) -> None:
-        if demo is None:
+    def _add(self, demos: list[RawDemonstration]) -> None:
+        if not demos:
             return
-        self._demos = [d for d in self._demos if d.index != demo.index] + [demo]
-        self.get_logger().info(f'demonstration {demo.index} closed: {demo.times.size} frames, '
-                               f'salient {demo.salient}')
-        if self._state is not None:
-            try:
-                self._state.append(demo)
-            except RestartStateError as err:
-                self.get_logger().warning(f'restart state not written: {err}',
-                                          throttle_duration_sec=5.0)
+        for demo in demos:
+            self._demos = [d for d in self._demos if d.index != demo.index] + [demo]
+            self.get_logger().info(f'demonstration {demo.index} closed: {demo.times.size} '
+                                   f'frames, salient {demo.salient}')
+            if self._state is not None:
+                try:
+                    self._state.append(demo)
+                except RestartStateError as err:
+                    self.get_logger().warning(f'restart state not written: {err}',
+                                              throttle_duration_sec=5.0)
         self._publish()
 
     def _publish(self) -> None:

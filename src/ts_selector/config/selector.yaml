@@ -13,3 +13,4 @@ selector:
     sigma_max_m: 0.05
     variance_weight: 1.0
     attention_weight: 0.5
+    boundary_grace_s: 1.0

@@ -8,10 +8,11 @@ pipeline): its hands become the pool objects ``left_hand``/``right_hand`` (no sa
 its per-demonstration arm cost traces feed the kinetic criterion, which :func:`select_from_bags`
 adds to the default criteria when any bag had markers.
 ``/sim/ground_truth`` is never read here. The messages ``/tracker/objects``,
-``/attention/salient_object`` and ``/demonstration/index`` are fed in log-time order into the
-same :class:`~ts_pool.demonstration.Segmenter` the pool node uses; the open demonstration is
-closed at the end of each bag. With several bags, demonstrations are renumbered 0, 1, ... in bag
-order if their indices would clash.
+``/attention/salient_object`` and ``/demonstration/boundary`` (or, in a bag without it,
+``/demonstration/index`` at its log time) are fed in log-time order into the same
+:class:`~ts_pool.demonstration.Segmenter` the pool node uses, which cuts by the frames' stamps;
+the open demonstration is closed at the end of each bag. With several bags, demonstrations are
+renumbered 0, 1, ... in bag order if their indices would clash.
 """
 
 from __future__ import annotations
@@ -33,29 +34,29 @@ from .selection import default_criteria as selection_default_criteria
 OBJECTS = '/tracker/objects'
 SALIENT = '/attention/salient_object'
 INDEX = '/demonstration/index'
+BOUNDARY = '/demonstration/boundary'
 MARKERS = '/mocap/markers'
 IMAGE_TOPICS = ('/stereo/left/image_raw', '/stereo/left/image_raw/compressed')
 
 
-def _segment_messages(messages: Any) -> list[RawDemonstration]:
-    from ts_pool.conversions import tracker_objects
+def _segment_messages(messages: Any, stamped: bool) -> list[RawDemonstration]:
+    """``stamped``: the bag has ``/demonstration/boundary`` (used, the index ignored);
+    otherwise each ``/demonstration/index`` message is a boundary at its log time."""
+    from ts_pool.conversions import boundary_from_message, log_time_seconds, tracker_objects
 
     seg = Segmenter()
     demos: list[RawDemonstration] = []
-    for topic, _t_ns, msg in messages:
-        if topic == INDEX:
-            closed = seg.index(int(msg.data))
-            if closed is not None:
-                demos.append(closed)
+    for topic, t_ns, msg in messages:
+        if topic == BOUNDARY:
+            demos += seg.boundary(*boundary_from_message(msg))
+        elif topic == INDEX and not stamped:
+            demos += seg.boundary(log_time_seconds(t_ns), int(msg.data))
         elif topic == SALIENT:
             seg.salient(msg.data)
         elif topic == OBJECTS:
             stamp, observations = tracker_objects(msg)
-            seg.observe(stamp, observations)
-    last = seg.finish()
-    if last is not None:
-        demos.append(last)
-    return demos
+            demos += seg.observe(stamp, observations, topic)
+    return demos + seg.finish()
 
 
 def read_bag_demonstrations(path: str | Path,
@@ -75,11 +76,12 @@ def read_bag_inputs(path: str | Path, progress: Callable[[str], None] | None = N
     try:
         with open_bag(path) as bag:
             topics = set(bag.topics)
-            if INDEX not in topics:
-                raise InputError(f'bag {path} has no {INDEX} topic: cannot segment demonstrations')
+            if INDEX not in topics and BOUNDARY not in topics:
+                raise InputError(f'bag {path} has no {INDEX} (or {BOUNDARY}) topic: cannot '
+                                 'segment demonstrations')
             if OBJECTS in topics and bag.topics[OBJECTS].count > 0:
-                wanted = [t for t in (OBJECTS, SALIENT, INDEX) if t in topics]
-                demos = _segment_messages(bag.messages(wanted))
+                wanted = [t for t in (OBJECTS, SALIENT, INDEX, BOUNDARY) if t in topics]
+                demos = _segment_messages(bag.messages(wanted), BOUNDARY in topics)
             elif any(t in topics for t in IMAGE_TOPICS):
                 source = 'images'
             elif MARKERS in topics and bag.topics[MARKERS].count > 0:
@@ -134,17 +136,36 @@ def _track_and_segment(path: Path, progress: Callable[[str], None] | None,
         tracked = track_bag(path)
     except Exception as err:  # the tracker's own errors carry their message
         raise InputError(f'tracking {path} failed: {err}') from None
-    return segment_tracked(tracked)
+    return segment_tracked(tracked, _bag_boundaries(path))
 
 
-def segment_tracked(tracked: Any) -> list[RawDemonstration]:
-    """Demonstrations from a ``ts_tracker.offline.TrackedBag``: its frames, salient decisions
-    and segments merged in time order (at equal times: index, then salient, then frames) into
-    the same Segmenter."""
+def _bag_boundaries(path: Path) -> list[tuple[float, int]] | None:
+    """The bag's ``/demonstration/boundary`` messages as (stamp_s, index), None if it has none."""
+    from ts_pool.conversions import boundary_from_message
+    from ts_pool.errors import PoolMessageError
+
+    try:
+        with open_bag(path) as bag:
+            if BOUNDARY not in bag.topics:
+                return None
+            return [boundary_from_message(msg) for _, _, msg in bag.messages([BOUNDARY])]
+    except (BagError, PoolMessageError) as err:
+        raise InputError(f'bag {path}: {err}') from None
+
+
+def segment_tracked(tracked: Any, boundaries: list[tuple[float, int]] | None = None,
+                    ) -> list[RawDemonstration]:
+    """Demonstrations from a ``ts_tracker.offline.TrackedBag``: its frames and salient decisions
+    merged in time order (at equal times: boundaries, then salient, then frames) into the same
+    Segmenter, cut by ``boundaries`` ((stamp_s, index), from ``/demonstration/boundary``) or, if
+    None, by the tracked bag's index segments."""
     events: list[tuple[float, int, Any]] = []
-    for seg in tracked.segments:
-        events.append((seg.start_s, 0, seg.index))
-        events.append((seg.end_s, 0, -1))
+    if boundaries is None:
+        for seg in tracked.segments:
+            events.append((seg.start_s, 0, seg.index))
+            events.append((seg.end_s, 0, -1))
+    else:
+        events += [(stamp, 0, index) for stamp, index in boundaries]
     for stamp, name in tracked.salient:
         events.append((stamp, 1, name or ''))
     for stamp, observations in tracked.frames:
@@ -154,17 +175,12 @@ def segment_tracked(tracked: Any) -> list[RawDemonstration]:
     demos: list[RawDemonstration] = []
     for stamp, kind, value in events:
         if kind == 0:
-            closed = seg_.index(int(value))
-            if closed is not None:
-                demos.append(closed)
+            demos += seg_.boundary(stamp, int(value))
         elif kind == 1:
             seg_.salient(str(value))
         else:
-            seg_.observe(stamp, value)
-    last = seg_.finish()
-    if last is not None:
-        demos.append(last)
-    return demos
+            demos += seg_.observe(stamp, value, OBJECTS)
+    return demos + seg_.finish()
 
 
 def demonstrations_from_bags(paths: Sequence[str | Path],

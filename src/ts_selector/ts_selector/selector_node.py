@@ -1,9 +1,11 @@
 """``selector`` node: runs the task space selector on the latched pool topics.
 
 Subscribes ``/task_space_pool/demonstrations`` and ``/task_space_pool/description``, and
-``/human_model/costs`` with ``/demonstration/index``: the cost samples of each demonstration are
-collected into its arm cost trace (``ts_human_model.conversions.costs_to_trace``, the same trace
-the offline path builds) when the demonstration closes, and the kinetic criterion is added to the
+``/human_model/costs`` with ``/demonstration/boundary`` (stamped; cut by the samples' stamps with
+the pool's :class:`~ts_pool.demonstration.BoundaryCutter`) or else ``/demonstration/index``
+(arrival order): the cost samples of each demonstration are collected into its arm cost trace
+(``ts_human_model.conversions.costs_to_trace``, the same trace the offline path builds) when the
+demonstration closes, and the kinetic criterion is added to the
 criteria when the pool's demonstrations have traces (``ts_selector.offline.kinetic_criteria``,
 as ``ts_select`` does). Whenever the
 description and one trajectory per listed demonstration (with the described dimensions) are
@@ -27,7 +29,13 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from std_msgs.msg import Header, Int32, String
 from trajectory_msgs.msg import JointTrajectory
 
-from ts_pool.conversions import messages_to_pool, parse_description, trajectory_index
+from ts_pool.conversions import (
+    boundary_from_message,
+    messages_to_pool,
+    parse_description,
+    trajectory_index,
+)
+from ts_pool.demonstration import BoundaryCutter
 from ts_pool.errors import PoolError
 
 from .conversions import result_to_blending, result_to_scores, result_to_selection
@@ -80,8 +88,11 @@ class SelectorNode(Node):
             AttentionCriterion(float(param('attention_weight', 0.5, 'weight of attention'))),
         ]
         self._traces: dict[int, object] = {}
-        self._cost_index: int | None = None
-        self._cost_samples: list = []
+        self._costs: BoundaryCutter = BoundaryCutter()
+        self._costs_ended_at: rclpy.time.Time | None = None
+        self._grace = float(param('boundary_grace_s', 1.0,
+                                  'hand out a demonstration\'s cost trace this long (wall time) '
+                                  'after its end boundary at the latest (s)'))
         self._trajectories: dict[int, JointTrajectory] = {}
         self._description: String | None = None
         self._done_key = ''
@@ -99,43 +110,65 @@ class SelectorNode(Node):
         self.create_subscription(DiagnosticArray, '/human_model/costs', self._on_costs,
                                  QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
+        self.create_subscription(Header, '/demonstration/boundary', self._on_boundary,
+                                 latched(10))
+        self.create_timer(0.25, self._on_timer)
         self.get_logger().info('selector ready')
 
     def _on_costs(self, msg: DiagnosticArray) -> None:
         from ts_human_model.conversions import diagnostics_to_costs
         from ts_human_model.errors import HumanModelError
 
-        if self._cost_index is None:
-            return
         try:
             t, costs = diagnostics_to_costs(msg)
         except HumanModelError as err:
             self.get_logger().warning(f'dropped /human_model/costs message: {err}',
                                       throttle_duration_sec=5.0)
             return
-        if self._cost_samples and t <= self._cost_samples[-1][0]:
-            return
-        self._cost_samples.append((t, costs))
+        self._costs.add(t, costs, 'costs')
+        self._add_traces(self._costs.ready())
 
     def _on_index(self, msg: Int32) -> None:
-        index = int(msg.data)
-        if index == self._cost_index:
+        self._costs.index(int(msg.data))
+        self._add_traces(self._costs.ready())
+
+    def _on_boundary(self, msg: Header) -> None:
+        try:
+            stamp, index = boundary_from_message(msg)
+        except PoolError as err:
+            self.get_logger().warning(f'dropped /demonstration/boundary message: {err}',
+                                      throttle_duration_sec=5.0)
             return
-        closed, samples = self._cost_index, self._cost_samples
-        self._cost_index = index if index >= 0 else None
-        self._cost_samples = []
-        if closed is None or not samples:
+        self._costs.boundary(stamp, index)
+        self._add_traces(self._costs.ready())
+
+    def _on_timer(self) -> None:
+        if not self._costs.pending_ends:
+            self._costs_ended_at = None
             return
+        now = self.get_clock().now()
+        if self._costs_ended_at is None:
+            self._costs_ended_at = now
+        elif (now - self._costs_ended_at).nanoseconds * 1e-9 >= self._grace:
+            self._costs_ended_at = None
+            self._add_traces(self._costs.ready(force=True))
+
+    def _add_traces(self, segments: list) -> None:
         from ts_human_model.conversions import costs_to_trace
         from ts_human_model.errors import HumanModelError
 
-        try:
-            self._traces[closed] = costs_to_trace(samples)
-        except HumanModelError as err:
-            self.get_logger().warning(f'demonstration {closed}: no cost trace: {err}',
-                                      throttle_duration_sec=5.0)
+        if not segments:
             return
-        self.get_logger().info(f'demonstration {closed}: cost trace of {len(samples)} samples')
+        for index, items in segments:
+            samples = [(t, costs) for t, _source, costs in items]
+            try:
+                self._traces[index] = costs_to_trace(samples)
+            except HumanModelError as err:
+                self.get_logger().warning(f'demonstration {index}: no cost trace: {err}',
+                                          throttle_duration_sec=5.0)
+                continue
+            self.get_logger().info(f'demonstration {index}: cost trace of {len(samples)} '
+                                   'samples')
         self._try_select()
 
     def _on_trajectory(self, msg: JointTrajectory) -> None:

@@ -1,7 +1,8 @@
 """Writing bags of object tracks (``/tracker/objects``, ``/attention/salient_object``,
-``/demonstration/index``) from demonstrations, for tests and benchmarks of the pool and selector.
+``/demonstration/boundary`` and ``/demonstration/index``) from demonstrations, for tests and
+benchmarks of the pool and selector.
 
-Per demonstration: the salient object is announced, ``/demonstration/index`` = j, then one
+Per demonstration: the salient object is announced, the boundary and index = j, then one
 ``MarkerArray`` per sample (stamped with its time), then index -1 and a pause. Messages are
 logged at their stamp; the index changes lie half a sample away from the nearest frame.
 """
@@ -15,7 +16,8 @@ from typing import Any
 import numpy as np
 from std_msgs.msg import Int32, String
 
-from ts_rosbag import BagWriter
+from ts_pool.conversions import BOUNDARY_DEPTH, BOUNDARY_TOPIC, BOUNDARY_TYPE, boundary_message
+from ts_rosbag import BagWriter, QosSpec
 from ts_tracker.conversions import observations_to_markers
 
 OBJECTS = '/tracker/objects'
@@ -34,7 +36,15 @@ def write_track_bag(path: str | Path, demonstrations: Sequence[Any], pause_s: fl
         w.add_topic(OBJECTS, 'visualization_msgs/msg/MarkerArray', 'reliable')
         w.add_topic(SALIENT, 'std_msgs/msg/String', 'latched')
         w.add_topic(INDEX, 'std_msgs/msg/Int32', 'latched')
-        w.write(INDEX, int(t0 * 1e9), Int32(data=-1))
+        w.add_topic(BOUNDARY_TOPIC, BOUNDARY_TYPE,
+                    QosSpec(durability='transient_local', depth=BOUNDARY_DEPTH))
+
+        def index(t_s: float, value: int) -> None:
+            t_ns = int(t_s * 1e9)
+            w.write(BOUNDARY_TOPIC, t_ns, boundary_message(t_ns, value))
+            w.write(INDEX, t_ns, Int32(data=value))
+
+        index(t0, -1)
         t = t0 + 0.1
         for demo in demonstrations:
             times = np.asarray(demo.times, dtype=float) - float(demo.times[0])
@@ -42,7 +52,7 @@ def write_track_bag(path: str | Path, demonstrations: Sequence[Any], pause_s: fl
             if demo.salient:
                 w.write(SALIENT, int(t * 1e9), String(data=str(demo.salient)))
             t += 0.1
-            w.write(INDEX, int(t * 1e9), Int32(data=int(demo.index)))
+            index(t, int(demo.index))
             start = t + dt / 2
             for k, tk in enumerate(times):
                 obs = {}
@@ -53,6 +63,6 @@ def write_track_bag(path: str | Path, demonstrations: Sequence[Any], pause_s: fl
                 stamp = start + float(tk)
                 w.write(OBJECTS, int(stamp * 1e9), observations_to_markers(stamp, obs))
             t = start + float(times[-1]) + dt / 2
-            w.write(INDEX, int(t * 1e9), Int32(data=-1))
+            index(t, -1)
             t += pause_s
     return out

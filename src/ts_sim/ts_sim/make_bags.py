@@ -1,10 +1,10 @@
 """``make_bags``: write the bundled scenario bags (rosbag2 MCAP folders) from the simulated world.
 
 Each bag ``<out>/<scenario>/`` holds JPEG stereo images, camera info, head joint states,
-``/demonstration/index`` and ``/sim/ground_truth``, plus a copy of the scenario file as
-``scenario.yaml``. The head follows the in-sim gaze (``ts_sim.sim_gaze``) through the velocity
-limited neck, so the cameras move while the teacher demonstrates. Everything is seeded: the
-same arguments give byte-identical bags.
+``/demonstration/boundary``, ``/demonstration/index`` and ``/sim/ground_truth``, plus a copy of
+the scenario file as ``scenario.yaml``. The head follows the in-sim gaze (``ts_sim.sim_gaze``)
+through the velocity limited neck, so the cameras move while the teacher demonstrates.
+Everything is seeded: the same arguments give byte-identical bags.
 
     make_bags [--out bags] [--scenario NAME ...] [--seed 7] [--rate 15] [--quality 75] [--force]
 """
@@ -22,7 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ts_rosbag import BagError, BagWriter
+from ts_pool.conversions import BOUNDARY_DEPTH, BOUNDARY_TOPIC, BOUNDARY_TYPE, boundary_message
+from ts_rosbag import BagError, BagWriter, QosSpec
 from ts_sim.errors import SimError
 from ts_sim.scenario import Scenario, load_scenario, scenario_names
 from ts_sim.sim_gaze import SimGaze
@@ -40,6 +41,7 @@ TOPICS = {
     '/stereo/left/camera_info': ('sensor_msgs/msg/CameraInfo', 'latched'),
     '/stereo/right/camera_info': ('sensor_msgs/msg/CameraInfo', 'latched'),
     '/head/joint_states': ('sensor_msgs/msg/JointState', 'sensor'),
+    BOUNDARY_TOPIC: (BOUNDARY_TYPE, QosSpec(durability='transient_local', depth=BOUNDARY_DEPTH)),
     '/demonstration/index': ('std_msgs/msg/Int32', 'latched'),
     '/sim/ground_truth': ('visualization_msgs/msg/MarkerArray', 'reliable'),
 }
@@ -98,6 +100,7 @@ def write_scenario_bag(
                 stamp = conv.stamp_from_ns(_ns(ts))
                 state = timeline.state_at(ts)
                 if state.index != last_index:
+                    bag.write(BOUNDARY_TOPIC, _ns(ts), boundary_message(_ns(ts), state.index))
                     bag.write('/demonstration/index', _ns(ts), conv.index_msg(state.index))
                     last_index = state.index
                 world.neck.command(*gaze.command(state, head_dt))

@@ -20,9 +20,10 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image, JointState
-from std_msgs.msg import Float64MultiArray, Int32
+from std_msgs.msg import Float64MultiArray, Header, Int32
 from visualization_msgs.msg import MarkerArray
 
+from ts_pool.conversions import BOUNDARY_DEPTH, BOUNDARY_TOPIC, boundary_message
 from ts_sim import conversions as conv
 from ts_sim.errors import SimError
 from ts_sim.scenario import load_scenario
@@ -109,6 +110,10 @@ class SceneSimNode(Node):
             for s in ('left', 'right')
         }
         self.pub_joints = self.create_publisher(JointState, '/head/joint_states', SENSOR)
+        self.pub_boundary = self.create_publisher(
+            Header, BOUNDARY_TOPIC,
+            QoSProfile(depth=BOUNDARY_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.pub_index = self.create_publisher(Int32, '/demonstration/index', LATCHED)
         self.pub_truth = self.create_publisher(MarkerArray, '/sim/ground_truth', RELIABLE_50)
         self.pub_clock = self.create_publisher(Clock, '/clock', RELIABLE)
@@ -159,6 +164,8 @@ class SceneSimNode(Node):
         if self.internal_gaze:
             self.world.neck.command(*self.gaze.command(state, self.dt))
         if state.index != self.last_index:
+            self.pub_boundary.publish(boundary_message(
+                self.t0_ns + round(self.sim_t * 1e9), state.index))
             self.pub_index.publish(conv.index_msg(state.index))
             self.last_index = state.index
         neck = self.world.neck

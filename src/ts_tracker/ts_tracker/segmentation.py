@@ -144,24 +144,23 @@ def soft_membership(
     ``hue_ramp`` > 0 the hue falls off linearly to 0 at ``hue_ramp`` outside the range (circular
     hue): a pixel mixing the object with a saturated background of another hue (a red box seen
     against a blue container) keeps a partial weight instead of none."""
-    h = hsv[:, :, 0]
-    sat = hsv[:, :, 1].astype(np.float32)
-    val = hsv[:, :, 2].astype(np.float32)
-    hf = h.astype(np.float32) if hue_ramp > 0.0 else None
-    out = np.zeros(h.shape, np.float32)
+    h, sat, val = cv2.split(hsv)
+    levels = np.arange(256, dtype=np.float32)
+    out = None
     for lo, hi in ranges:
-        limits = (hsv[:, :, 1] <= hi[1]) & (hsv[:, :, 2] <= hi[2])
-        if hf is None:
-            hue = ((h >= lo[0]) & (h <= hi[0]) & limits).astype(np.float32)
+        # per-channel weight tables (cv2.LUT): hue in (or near) the range, S and V ramps
+        if hue_ramp > 0.0:
+            outside = np.minimum(np.mod(lo[0] - levels, 180.0), np.mod(levels - hi[0], 180.0))
+            outside[lo[0]:hi[0] + 1] = 0.0
+            w_h = np.clip(1.0 - outside / hue_ramp, 0.0, 1.0)
         else:
-            below = np.mod(lo[0] - hf, 180.0)  # hue distance below the range, circular
-            above = np.mod(hf - hi[0], 180.0)
-            outside = np.minimum(below, above)
-            outside[(h >= lo[0]) & (h <= hi[0])] = 0.0
-            hue = np.clip(1.0 - outside / hue_ramp, 0.0, 1.0) * limits
-        w_s = np.clip((sat - (lo[1] - ramp)) * (0.5 / ramp), 0.0, 1.0)
-        w_v = np.clip((val - (lo[2] - ramp)) * (0.5 / ramp), 0.0, 1.0)
-        np.maximum(out, hue * w_s * w_v, out=out)
+            w_h = ((levels >= lo[0]) & (levels <= hi[0])).astype(np.float32)
+        w_s = np.clip((levels - (lo[1] - ramp)) * (0.5 / ramp), 0.0, 1.0) * (levels <= hi[1])
+        w_v = np.clip((levels - (lo[2] - ramp)) * (0.5 / ramp), 0.0, 1.0) * (levels <= hi[2])
+        weight = cv2.LUT(h, w_h.astype(np.float32).reshape(1, 256))
+        weight *= cv2.LUT(sat, w_s.astype(np.float32).reshape(1, 256))
+        weight *= cv2.LUT(val, w_v.astype(np.float32).reshape(1, 256))
+        out = weight if out is None else np.maximum(out, weight, out=out)
     return out
 
 
