@@ -25,8 +25,11 @@ every path step: what alignment and the variance criterion's statistic need); th
 - ``'numpy'`` (:func:`batch_dtw`): this package's own implementation, the documented fallback
   that needs no compiled code: all pairs of one batch at once, the cumulative cost matrix filled
   anti-diagonal by anti-diagonal with numpy over (pairs x diagonal cells), then every optimal
-  path traced back for all pairs together. Exact (equal distances and paths, tested) but 3-6x
-  slower than the C core (bench/bench_dtw.py).
+  path traced back for all pairs together. Exact (equal distances and paths, tested) but 4-14x
+  slower than the C core's distance matrix (bench/bench_dtw.py).
+
+Distances come from the C core's accumulated cost (equal to ``dtw_ndim.distance`` bit for bit);
+``sqrt(sum(step_cost))`` along the path equals them to round-off (~1e-15 relative).
 """
 
 from __future__ import annotations
