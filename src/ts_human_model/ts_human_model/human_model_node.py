@@ -30,11 +30,10 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Header, Int32
+from std_msgs.msg import Int32
 from visualization_msgs.msg import MarkerArray
 
-from ts_pool.conversions import boundary_from_message
-from ts_pool.errors import PoolError
+from ts_pool.boundary_subscription import on_boundary_message, subscribe_boundaries
 from ts_tracker.conversions import observations_to_markers
 
 from .conversions import costs_to_diagnostics, joint_state, markers_to_frame
@@ -87,10 +86,7 @@ class HumanModelNode(Node):
         # the index first: when both are ready the executor takes them in creation order, and a
         # bag logs an index change before the marker frame of the same instant
         self.create_subscription(Int32, '/demonstration/index', self._on_index_message, latched)
-        self._boundary_sub = self.create_subscription(
-            Header, '/demonstration/boundary', self._on_boundary,
-            QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self._boundary_sub = subscribe_boundaries(self, self._on_boundary)
         self._starts: list[tuple[float, int]] = []  # stamped boundaries not reached yet
         self._stamped = False
         self._last_t = -math.inf
@@ -122,13 +118,7 @@ class HumanModelNode(Node):
             else:
                 self.on_markers(msg)
 
-    def _on_boundary(self, msg: Header) -> None:
-        try:
-            stamp, index = boundary_from_message(msg)
-        except PoolError as err:
-            self.get_logger().warning(f'dropped /demonstration/boundary message: {err}',
-                                      throttle_duration_sec=5.0)
-            return
+    def _on_boundary(self, stamp: float, index: int) -> None:
         self._stamped = True
         if stamp > self._last_t:  # not a late joiner's history of what was processed
             bisect.insort(self._starts, (stamp, index))
@@ -142,7 +132,7 @@ class HumanModelNode(Node):
                 taken = sub.handle.take_message(sub.msg_type, sub.raw)
             if taken is None:
                 return
-            self._on_boundary(taken[0])
+            on_boundary_message(self, taken[0], self._on_boundary)
 
     def _on_index_message(self, msg: Int32, info: object) -> None:
         self._take_boundaries()

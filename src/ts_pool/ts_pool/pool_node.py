@@ -19,11 +19,12 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from std_msgs.msg import Header, Int32, String
+from std_msgs.msg import Int32, String
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
 
-from .conversions import boundary_from_message, pool_to_messages, tracker_objects
+from .boundary_subscription import subscribe_boundaries
+from .conversions import pool_to_messages, tracker_objects
 from .demonstration import RawDemonstration, Segmenter
 from .errors import PoolError
 from .pool import PoolConfig, build_pool
@@ -93,8 +94,7 @@ class PoolNode(Node):
         self.create_subscription(String, '/attention/salient_object', self._on_salient,
                                  latched(1))
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
-        self.create_subscription(Header, '/demonstration/boundary', self._on_boundary,
-                                 latched(10))
+        subscribe_boundaries(self, self._on_boundary)
         timer = min(0.25, self._grace / 2)
         if self._finalize_after > 0:
             timer = min(timer, self._finalize_after / 2)
@@ -139,13 +139,7 @@ class PoolNode(Node):
     def _on_index(self, msg: Int32) -> None:
         self._add(self._segmenter.index(int(msg.data)))
 
-    def _on_boundary(self, msg: Header) -> None:
-        try:
-            stamp, index = boundary_from_message(msg)
-        except PoolError as err:
-            self.get_logger().warning(f'dropped /demonstration/boundary message: {err}',
-                                      throttle_duration_sec=5.0)
-            return
+    def _on_boundary(self, stamp: float, index: int) -> None:
         self._add(self._segmenter.boundary(stamp, index))
 
     def _on_timer(self) -> None:

@@ -29,12 +29,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from std_msgs.msg import Header, Int32, String
 from trajectory_msgs.msg import JointTrajectory
 
-from ts_pool.conversions import (
-    boundary_from_message,
-    messages_to_pool,
-    parse_description,
-    trajectory_index,
-)
+from ts_pool.boundary_subscription import subscribe_boundaries
+from ts_pool.conversions import messages_to_pool, parse_description, trajectory_index
 from ts_pool.demonstration import BoundaryCutter
 from ts_pool.errors import PoolError
 
@@ -110,8 +106,7 @@ class SelectorNode(Node):
         self.create_subscription(DiagnosticArray, '/human_model/costs', self._on_costs,
                                  QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
-        self.create_subscription(Header, '/demonstration/boundary', self._on_boundary,
-                                 latched(10))
+        subscribe_boundaries(self, self._on_boundary)
         self.create_timer(0.25, self._on_timer)
         self.get_logger().info('selector ready')
 
@@ -132,13 +127,7 @@ class SelectorNode(Node):
         self._costs.index(int(msg.data))
         self._add_traces(self._costs.ready())
 
-    def _on_boundary(self, msg: Header) -> None:
-        try:
-            stamp, index = boundary_from_message(msg)
-        except PoolError as err:
-            self.get_logger().warning(f'dropped /demonstration/boundary message: {err}',
-                                      throttle_duration_sec=5.0)
-            return
+    def _on_boundary(self, stamp: float, index: int) -> None:
         self._costs.boundary(stamp, index)
         self._add_traces(self._costs.ready())
 
