@@ -8,7 +8,8 @@ of heuristic time, wall clock and process CPU time), plus the GMM+BIC time for 1
 demonstrations x 200 samples x 7 dimensions.
 
     OMP_NUM_THREADS=1 .venv/bin/python bench/bench_bic.py [--seeds 6] [--lasa-samples 200]
-        [--n-init 5] [--decimation D --proxy-iter I --patience P --prune-bic B]
+        [--n-init 5] [--decimation D --proxy-iter I --patience P --prune-bic B
+         --prune-bic-confirm C --proxy-reg-covar R]
 
 Both searches use the same fits: at each K the most likely of the k-means seeds 0..n_init-1.
 """
@@ -93,8 +94,9 @@ def run(cases: list[tuple[str, np.ndarray]], label: str) -> dict[str, float]:
               f'{w_e:6.3f} s   fast K={fa.n_components:2d} {w_f:6.3f} s')
     n = len(cases)
     print(f'== {label}: same K in {agree}/{n} ({100 * agree / max(n, 1):.0f} %), speed-up wall '
-          f'{we / wf:.2f}x, CPU {ce / cf:.2f}x (exhaustive {we:.1f} s, fast {wf:.1f} s)')
-    return {'agree': agree, 'n': n, 'wall': we / wf, 'cpu': ce / cf}
+          f'{we / wf:.2f}x, CPU {ce / cf:.2f}x (wall exhaustive {we:.1f} s, fast {wf:.1f} s; CPU '
+          f'{ce:.1f} s, {cf:.1f} s)')
+    return {'agree': agree, 'n': n, 'wall': we / wf, 'cpu': ce / cf, 'sums': (we, wf, ce, cf)}
 
 
 def timing_10x200x7() -> None:
@@ -130,6 +132,8 @@ def main() -> None:
     p.add_argument('--proxy-iter', type=int, default=None)
     p.add_argument('--patience', type=int, default=None)
     p.add_argument('--prune-bic', type=float, default=None)
+    p.add_argument('--prune-bic-confirm', type=float, default=None)
+    p.add_argument('--proxy-reg-covar', type=float, default=None)
     p.add_argument('--skip-timing', action='store_true', help='no 10 x 200 x 7 timing')
     p.add_argument('--only-timing', action='store_true', help='only the 10 x 200 x 7 timing')
     args = p.parse_args()
@@ -137,7 +141,8 @@ def main() -> None:
         timing_10x200x7()
         return
     p_fast = {'decimation': args.decimation, 'proxy_iter': args.proxy_iter,
-              'patience': args.patience, 'prune_bic': args.prune_bic}
+              'patience': args.patience, 'prune_bic': args.prune_bic,
+              'prune_bic_confirm': args.prune_bic_confirm, 'proxy_reg_covar': args.proxy_reg_covar}
     FAST.update({k: v for k, v in p_fast.items() if v is not None})
     global N_INIT
     N_INIT = args.n_init
@@ -146,7 +151,9 @@ def main() -> None:
     s = run(scenario_cases(args.seeds), 'bundled scenarios')
     la = run(lasa_cases(args.lasa_samples), 'LASA')
     tot = s['agree'] + la['agree'], s['n'] + la['n']
-    print(f'== all: same K in {tot[0]}/{tot[1]} ({100 * tot[0] / tot[1]:.0f} %)')
+    we, wf, ce, cf = (a + b for a, b in zip(s['sums'], la['sums'], strict=True))
+    print(f'== all: same K in {tot[0]}/{tot[1]} ({100 * tot[0] / tot[1]:.0f} %), speed-up wall '
+          f'{we / wf:.2f}x, CPU {ce / cf:.2f}x (CPU exhaustive {ce:.1f} s, fast {cf:.1f} s)')
     if not args.skip_timing:
         timing_10x200x7()
     print(f'# load average at end: {os.getloadavg()[0]:.2f}')

@@ -70,6 +70,22 @@ def test_fast_search_reuses_the_exhaustive_fits() -> None:
 def test_fast_search_rejects_bad_patience() -> None:
     with pytest.raises(InputError, match='patience'):
         select_order_fast(np.random.default_rng(0).normal(size=(50, 2)), patience=0)
+    with pytest.raises(InputError, match='proxy_iter'):
+        select_order_fast(np.random.default_rng(0).normal(size=(50, 2)), proxy_iter=0)
+
+
+def test_fast_search_prunes_clearly_worse_restarts() -> None:
+    # With a zero pruning threshold a neighbouring K stops after its first restart that is worse
+    # than the incumbent, so it is not recorded; without pruning every visited K is complete.
+    rng = np.random.default_rng(5)
+    X = _clusters(rng, [[0, 0], [1, 0], [0, 1], [1, 1]], n=60)
+    full = select_order_fast(X, k_max=8, n_init=3, prune_bic=np.inf, prune_bic_confirm=np.inf)
+    pruned = select_order_fast(X, k_max=8, n_init=3, prune_bic=0.0, prune_bic_confirm=0.0)
+    assert full.n_components == pruned.n_components == 4
+    assert set(pruned.bic) < set(full.bic)
+    ex = select_order_exhaustive(X, k_max=8, n_init=3)
+    for k, value in full.bic.items():
+        assert value == pytest.approx(ex.bic[k], rel=1e-12)
 
 
 def test_bic_formula() -> None:

@@ -24,8 +24,13 @@ from ts_reproduction.errors import InputError, InsufficientDataError, SingularCo
 DEFAULT_REG_COVAR = 1e-6
 DEFAULT_K_MAX = 15
 DEFAULT_N_INIT = 1
-# BIC units (2 x log-likelihood ratio): far beyond 'very strong evidence' (Kass & Raftery: 10)
-DEFAULT_PRUNE_BIC = 400.0
+# Fast heuristic (select_order_fast), tuned on bench/bench_bic.py (docs/reproduction.md)
+DEFAULT_PROXY_ITER = 5
+DEFAULT_PROXY_REG_COVAR = 1e-5
+DEFAULT_PATIENCE = 2
+# BIC units (2 x log-likelihood ratio; Kass & Raftery call > 10 'very strong evidence')
+DEFAULT_PRUNE_BIC = 200.0
+DEFAULT_PRUNE_BIC_CONFIRM = 50.0
 
 
 @dataclass(frozen=True)
@@ -83,10 +88,16 @@ def _scaling(X: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.fl
     return offset, scale
 
 
+def _one_thread() -> threadpool_limits:
+    """One BLAS/OpenMP thread for a whole search: on these small matrices a single thread is
+    faster and immune to oversubscription (entered once per public call, not per fit, because
+    entering it costs about 1.5 ms)."""
+    return threadpool_limits(limits=1)
+
+
 def _fit_scaled(Z: NDArray[np.float64], n_components: int, reg_covar: float, seed: int,
                 max_iter: int = 100) -> GaussianMixture:
-    # small matrices: one BLAS/OpenMP thread is faster and immune to oversubscription
-    with warnings.catch_warnings(), threadpool_limits(limits=1):
+    with warnings.catch_warnings():
         warnings.simplefilter('ignore', ConvergenceWarning)
         gm = GaussianMixture(n_components=n_components, covariance_type='full',
                              reg_covar=reg_covar, init_params='kmeans', random_state=seed,
@@ -149,7 +160,8 @@ def fit_gmm(data: NDArray[np.float64], n_components: int, reg_covar: float = DEF
             'use fewer components or more demonstrations')
     offset, scale = _scaling(X)
     Z = (X - offset) / scale
-    return _unscale(_best_fit(Z, n_components, reg_covar, seed, n_init), offset, scale, Z)
+    with _one_thread():
+        return _unscale(_best_fit(Z, n_components, reg_covar, seed, n_init), offset, scale, Z)
 
 
 def _k_range(n_samples: int, k_max: int) -> int:
@@ -172,31 +184,36 @@ def select_order_exhaustive(data: NDArray[np.float64], k_max: int = DEFAULT_K_MA
     Z = (X - offset) / scale
     bic: dict[int, float] = {}
     best: GaussianMixtureModel | None = None
-    for k in range(1, k_top + 1):
-        model = _unscale(_best_fit(Z, k, reg_covar, seed, n_init), offset, scale, Z)
-        bic[k] = model.bic
-        if best is None or model.bic < best.bic:
-            best = model
+    with _one_thread():
+        for k in range(1, k_top + 1):
+            model = _unscale(_best_fit(Z, k, reg_covar, seed, n_init), offset, scale, Z)
+            bic[k] = model.bic
+            if best is None or model.bic < best.bic:
+                best = model
     assert best is not None
     return ModelOrderResult(best.n_components, bic, time.perf_counter() - started, best)
 
 
 def select_order_fast(data: NDArray[np.float64], k_max: int = DEFAULT_K_MAX,
                       reg_covar: float = DEFAULT_REG_COVAR, seed: int = 0,
-                      decimation: int | None = None, proxy_iter: int = 20,
-                      n_init: int = DEFAULT_N_INIT, patience: int = 1,
-                      prune_bic: float = DEFAULT_PRUNE_BIC) -> ModelOrderResult:
+                      decimation: int | None = None, proxy_iter: int = DEFAULT_PROXY_ITER,
+                      n_init: int = DEFAULT_N_INIT, patience: int = DEFAULT_PATIENCE,
+                      prune_bic: float = DEFAULT_PRUNE_BIC,
+                      prune_bic_confirm: float = DEFAULT_PRUNE_BIC_CONFIRM,
+                      proxy_reg_covar: float = DEFAULT_PROXY_REG_COVAR) -> ModelOrderResult:
     """Fast BIC heuristic for the number of components.
 
     1. Proxy sweep (bracketing): nested models for K = 1..k_max grown by splitting the widest
-       component, warm-started EM of at most ``proxy_iter`` iterations on every
-       ``decimation``-th sample (default: about 350 samples), each scored by its BIC on the FULL
-       data. Its minimum K_p brackets the exhaustive minimum.
+       component, warm-started EM of at most ``proxy_iter`` iterations (``proxy_reg_covar``)
+       on every ``decimation``-th sample (default: about 350 samples), each scored by its BIC on
+       the FULL data. Its minimum K_p brackets the exhaustive minimum.
     2. Exact local descent: the exhaustive search's own fits (same data, same seeds, best of
-       ``n_init`` restarts) at K_p, then at K_p - 1, K_p - 2, ... and K_p + 1, ... while the
-       BIC improves, stopping in each direction after ``patience`` consecutive K without
-       improvement. A restart sequence at a neighbouring K stops early once its best BIC so far
-       is more than ``prune_bic`` above the incumbent (that K is then taken as no improvement).
+       ``n_init`` restarts, same EM settings) at K_p, then at K_p - 1, K_p - 2, ... and
+       K_p + 1, ... while the BIC improves, stopping in each direction after ``patience``
+       consecutive K without improvement.
+    3. Restart pruning: at a neighbouring K the remaining restarts are skipped once the best
+       BIC so far is more than ``prune_bic`` above the incumbent (``prune_bic_confirm`` for a K
+       past one that did not improve); that K then counts as no improvement.
 
     Every model this search returns is the exhaustive search's model at that K, so both agree
     whenever the exhaustive minimum is reached by the descent.
@@ -207,40 +224,44 @@ def select_order_fast(data: NDArray[np.float64], k_max: int = DEFAULT_K_MAX,
     k_top = _k_range(n, k_max)
     if patience < 1:
         raise InputError(f'patience must be >= 1, got {patience}')
+    if proxy_iter < 1:
+        raise InputError(f'proxy_iter must be >= 1, got {proxy_iter}')
     offset, scale = _scaling(X)
     Z = (X - offset) / scale
     step = max(1, n // 350) if decimation is None else max(1, int(decimation))
-    proxy = _proxy_bic_curve(Z, Z[::step], k_top, reg_covar, seed, proxy_iter)
-    k_proxy = min(proxy, key=proxy.__getitem__)
     bic: dict[int, float] = {}
     models: dict[int, GaussianMixtureModel] = {}
     log_jacobian = n * float(np.sum(np.log(scale)))  # BIC in the units of data, as _unscale
 
-    def evaluate(k: int, incumbent: float) -> float:
+    def evaluate(k: int, incumbent: float, threshold: float) -> float:
         best_gm, best_ll = None, -np.inf
         for gm, ll in _restarts(Z, k, reg_covar, seed, n_init):
             if ll > best_ll:
                 best_gm, best_ll = gm, ll
             value = -2.0 * (best_ll - log_jacobian) + n_parameters(k, Z.shape[1]) * np.log(n)
-            if value - incumbent > prune_bic:
+            if value - incumbent > threshold:
                 return np.inf  # clearly worse: the remaining restarts are skipped
         model = _unscale(best_gm, offset, scale, Z)
         bic[k], models[k] = model.bic, model
         return model.bic
 
-    k_best = k_proxy
-    best_bic = evaluate(k_proxy, np.inf)
-    for direction in (-1, 1):
-        k, misses = k_proxy, 0
-        while misses < patience:
-            k += direction
-            if k < 1 or k > k_top:
-                break
-            value = evaluate(k, best_bic)
-            if value < best_bic:
-                k_best, best_bic, misses = k, value, 0
-            else:
-                misses += 1
+    with _one_thread():
+        proxy = _proxy_bic_curve(Z, Z[::step], k_top, max(reg_covar, proxy_reg_covar), seed,
+                                 proxy_iter)
+        k_proxy = min(proxy, key=proxy.__getitem__)
+        k_best = k_proxy
+        best_bic = evaluate(k_proxy, np.inf, np.inf)
+        for direction in (-1, 1):
+            k, misses = k_proxy, 0
+            while misses < patience:
+                k += direction
+                if k < 1 or k > k_top:
+                    break
+                value = evaluate(k, best_bic, prune_bic if misses == 0 else prune_bic_confirm)
+                if value < best_bic:
+                    k_best, best_bic, misses = k, value, 0
+                else:
+                    misses += 1
     return ModelOrderResult(k_best, bic, time.perf_counter() - started, models[k_best])
 
 
@@ -263,25 +284,34 @@ def _split_largest(gm: GaussianMixture) -> tuple[NDArray[np.float64], NDArray[np
 
 def _proxy_bic_curve(Z: NDArray[np.float64], Zs: NDArray[np.float64], k_top: int,
                      reg_covar: float, seed: int, proxy_iter: int) -> dict[int, float]:
-    """BIC on the full data Z of nested models grown by splitting, fitted on the subset Zs."""
+    """BIC on the full data Z of nested models grown by splitting, fitted on the subset Zs.
+
+    A split whose EM fails on the subset (a component collapsing onto too few samples) is
+    retried once with 100 x ``reg_covar``; if that fails too the curve ends there.
+    """
     n, d = Z.shape
     proxy: dict[int, float] = {}
-    gm = _fit_scaled(Zs, 1, reg_covar, seed, max_iter=proxy_iter)
-    proxy[1] = -2.0 * float(gm.score(Z)) * n + n_parameters(1, d) * np.log(n)
-    for k in range(2, min(k_top, Zs.shape[0]) + 1):
-        weights, means, covs = _split_largest(gm)
-        precisions = np.linalg.inv(covs + reg_covar * np.eye(d)[None])
-        with warnings.catch_warnings(), threadpool_limits(limits=1):
-            warnings.simplefilter('ignore', ConvergenceWarning)
-            gm = GaussianMixture(n_components=k, covariance_type='full', reg_covar=reg_covar,
-                                 weights_init=weights, means_init=means,
-                                 precisions_init=precisions, max_iter=proxy_iter,
-                                 random_state=seed)
-            try:
-                gm.fit(Zs)
-            except ValueError:
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore', ConvergenceWarning)
+        gm = _fit_scaled(Zs, 1, reg_covar, seed, max_iter=proxy_iter)
+        proxy[1] = -2.0 * float(gm.score(Z)) * n + n_parameters(1, d) * np.log(n)
+        for k in range(2, min(k_top, Zs.shape[0]) + 1):
+            weights, means, covs = _split_largest(gm)
+            for reg in (reg_covar, 100.0 * reg_covar):
+                precisions = np.linalg.inv(covs + reg * np.eye(d)[None])
+                trial = GaussianMixture(n_components=k, covariance_type='full', reg_covar=reg,
+                                        weights_init=weights, means_init=means,
+                                        precisions_init=precisions, max_iter=proxy_iter,
+                                        random_state=seed)
+                try:
+                    trial.fit(Zs)
+                except (ValueError, np.linalg.LinAlgError):
+                    continue
                 break
-        proxy[k] = -2.0 * float(gm.score(Z)) * n + n_parameters(k, d) * np.log(n)
+            else:
+                break
+            gm = trial
+            proxy[k] = -2.0 * float(gm.score(Z)) * n + n_parameters(k, d) * np.log(n)
     return proxy
 
 
