@@ -210,11 +210,12 @@ def salience_latencies(bag: TrackedBag, rest_tolerance_m: float = 0.004) -> list
 def format_report(name: str, accuracy: BagAccuracy) -> str:
     """Plain-text table of one bag's figures."""
     lines = [f'{name}: {accuracy.frames} stereo pairs']
-    lines.append('  object  frames(0.8-1.5m)  rmse_mm  rmse_head_moving_mm  axis_err_deg(med/p95)'
-                 '  detection(unoccluded)  detection(occluded)')
+    lines.append('  object  frames(0.8-1.5m)  rmse_mm  rmse_head_moving_mm'
+                 '  axis_err_deg(med/p95/max)  detection(unoccluded)  detection(occluded)')
     for acc in accuracy.objects.values():
-        axis = (f'{np.median(acc.axis_errors_deg):.2f}/{np.percentile(acc.axis_errors_deg, 95):.2f}'
-                if acc.axis_errors_deg else '-')
+        errors = acc.axis_errors_deg
+        axis = (f'{np.median(errors):.2f}/{np.percentile(errors, 95):.2f}/{np.max(errors):.2f}'
+                if errors else '-')
         occl = (f'{acc.detected_occluded}/{acc.occluded_frames}' if acc.occluded_frames else '-')
         lines.append(
             f'  {acc.name:7s} {len(acc.position_errors_m):6d}  {1000 * acc.position_rmse_m:8.2f}'
