@@ -10,6 +10,7 @@ full-resolution mask.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -135,6 +136,27 @@ def threshold(hsv: NDArray[np.uint8], ranges: Sequence[HsvRange]) -> NDArray[np.
     return mask
 
 
+@functools.lru_cache(maxsize=64)
+def _membership_tables(
+    ranges: tuple[HsvRange, ...], ramp: float, hue_ramp: float,
+) -> tuple[tuple[NDArray[np.float32], NDArray[np.float32], NDArray[np.float32]], ...]:
+    """Per range the (1, 256) weight tables of hue, saturation and value for ``cv2.LUT``: hue in
+    (or within ``hue_ramp`` of) the range, S and V ramps around their lower limits."""
+    levels = np.arange(256, dtype=np.float32)
+    tables = []
+    for lo, hi in ranges:
+        if hue_ramp > 0.0:
+            outside = np.minimum(np.mod(lo[0] - levels, 180.0), np.mod(levels - hi[0], 180.0))
+            outside[lo[0]:hi[0] + 1] = 0.0
+            w_h = np.clip(1.0 - outside / hue_ramp, 0.0, 1.0)
+        else:
+            w_h = ((levels >= lo[0]) & (levels <= hi[0])).astype(np.float32)
+        w_s = np.clip((levels - (lo[1] - ramp)) * (0.5 / ramp), 0.0, 1.0) * (levels <= hi[1])
+        w_v = np.clip((levels - (lo[2] - ramp)) * (0.5 / ramp), 0.0, 1.0) * (levels <= hi[2])
+        tables.append(tuple(t.astype(np.float32).reshape(1, 256) for t in (w_h, w_s, w_v)))
+    return tuple(tables)
+
+
 def soft_membership(
     hsv: NDArray[np.uint8], ranges: Sequence[HsvRange], ramp: float, hue_ramp: float = 0.0,
 ) -> NDArray[np.float32]:
@@ -145,21 +167,11 @@ def soft_membership(
     hue): a pixel mixing the object with a saturated background of another hue (a red box seen
     against a blue container) keeps a partial weight instead of none."""
     h, sat, val = cv2.split(hsv)
-    levels = np.arange(256, dtype=np.float32)
     out = None
-    for lo, hi in ranges:
-        # per-channel weight tables (cv2.LUT): hue in (or near) the range, S and V ramps
-        if hue_ramp > 0.0:
-            outside = np.minimum(np.mod(lo[0] - levels, 180.0), np.mod(levels - hi[0], 180.0))
-            outside[lo[0]:hi[0] + 1] = 0.0
-            w_h = np.clip(1.0 - outside / hue_ramp, 0.0, 1.0)
-        else:
-            w_h = ((levels >= lo[0]) & (levels <= hi[0])).astype(np.float32)
-        w_s = np.clip((levels - (lo[1] - ramp)) * (0.5 / ramp), 0.0, 1.0) * (levels <= hi[1])
-        w_v = np.clip((levels - (lo[2] - ramp)) * (0.5 / ramp), 0.0, 1.0) * (levels <= hi[2])
-        weight = cv2.LUT(h, w_h.astype(np.float32).reshape(1, 256))
-        weight *= cv2.LUT(sat, w_s.astype(np.float32).reshape(1, 256))
-        weight *= cv2.LUT(val, w_v.astype(np.float32).reshape(1, 256))
+    for w_h, w_s, w_v in _membership_tables(tuple(ranges), float(ramp), float(hue_ramp)):
+        weight = cv2.LUT(h, w_h)
+        weight *= cv2.LUT(sat, w_s)
+        weight *= cv2.LUT(val, w_v)
         out = weight if out is None else np.maximum(out, weight, out=out)
     return out
 
