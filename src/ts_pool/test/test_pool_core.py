@@ -284,3 +284,20 @@ def test_axis_sign_flips_are_undone() -> None:
     observed[[3, 4, 17, 25]] *= -1.0  # an observer that only sees the line
     observed[0] *= -1.0
     assert np.allclose(continuous_axis(observed), axes)
+
+
+def test_a_demonstration_recorded_from_its_middle_is_rejected() -> None:
+    """A pool (re)started inside a demonstration gets its start boundary (latched) but only
+    the later frames: rejected by name instead of entering the pool as a short demonstration."""
+    seg = Segmenter()
+    obs = {'red': (np.zeros(3), UP)}
+    seg.boundary(1.0, 2)
+    for k in range(20):
+        seg.observe(2.5 + 0.05 * k, obs)
+    [late] = seg.boundary(3.6, -1) or seg.observe(3.7, obs)
+    assert late.start_s == 1.0
+    with pytest.raises(DemonstrationRejected, match=r'demonstration 2 rejected: first frame '
+                                                    r'1\.50 s after its start boundary'):
+        resample(late, ResampleConfig(max_gap_s=1.0))
+    late.start_s = 2.45  # one frame period after the boundary: a complete demonstration
+    assert resample(late, ResampleConfig(max_gap_s=1.0)).times.size > 1

@@ -34,7 +34,9 @@ class RawDemonstration:
 
     ``times`` (N,) seconds (increasing), ``positions[name]`` (N, 3) metres,
     ``orientations[name]`` (N, 4) quaternions x, y, z, w; NaN rows = not seen.
-    ``salient`` is the salient object of this demonstration (None if none was announced).
+    ``salient`` is the salient object of this demonstration (None if none was announced);
+    ``start_s`` the stamp of its start boundary where it was stamped (None otherwise), so that a
+    demonstration recorded from its middle on is recognised (``resampling.resample``).
     """
 
     index: int
@@ -42,6 +44,7 @@ class RawDemonstration:
     positions: dict[str, NDArray[np.float64]]
     orientations: dict[str, NDArray[np.float64]]
     salient: str | None = None
+    start_s: float | None = None
 
     @property
     def objects(self) -> list[str]:
@@ -52,6 +55,15 @@ class RawDemonstration:
 
 
 T = TypeVar('T')
+
+
+@dataclass
+class Segment(Generic[T]):
+    """One demonstration's items as :class:`BoundaryCutter` hands them out."""
+
+    index: int
+    start_s: float | None  # its start boundary's stamp; None if unstamped
+    items: list[tuple[float, str, T]]  # (stamp, source, item) in stamp order
 
 
 @dataclass
@@ -159,10 +171,10 @@ class BoundaryCutter(Generic[T]):
         bisect.insort(self._items, (stamp_s, source, item), key=lambda e: e[0])
         return True
 
-    def ready(self, force: bool = False) -> list[tuple[int, list[tuple[float, str, T]]]]:
-        """The demonstrations that are complete (all ended ones if ``force``), in stamp order,
-        each as ``(index, [(stamp, source, item), ...])``; empty ones are left out."""
-        out: list[tuple[int, list[tuple[float, str, T]]]] = []
+    def ready(self, force: bool = False) -> list[Segment[T]]:
+        """The demonstrations that are complete (all ended ones if ``force``), in stamp order;
+        empty ones are left out."""
+        out: list[Segment[T]] = []
         while len(self._bounds) >= 2:
             start, end = self._bounds[0], self._bounds[1]
             if start.index >= 0:
@@ -173,21 +185,23 @@ class BoundaryCutter(Generic[T]):
                 lo = bisect.bisect_left(self._items, start.stamp, key=lambda e: e[0])
                 hi = bisect.bisect_left(self._items, end.stamp, key=lambda e: e[0])
                 if hi > lo:
-                    out.append((start.index, self._items[lo:hi]))
+                    out.append(Segment(start.index, None if start.complete else start.stamp,
+                                       self._items[lo:hi]))
                 del self._items[:hi]
                 self._closed_until = end.stamp
             self._bounds.pop(0)
         self._prune()
         return out
 
-    def finish(self) -> list[tuple[int, list[tuple[float, str, T]]]]:
+    def finish(self) -> list[Segment[T]]:
         """Everything, including the open demonstration (end of the stream)."""
         out = self.ready(force=True)
         if self._bounds and self._bounds[0].index >= 0:
             start = self._bounds[0]
             lo = bisect.bisect_left(self._items, start.stamp, key=lambda e: e[0])
             if lo < len(self._items):
-                out.append((start.index, self._items[lo:]))
+                out.append(Segment(start.index, None if start.complete else start.stamp,
+                                   self._items[lo:]))
         self._items = []
         self._bounds = self._bounds[-1:] if self._bounds and self._bounds[-1].index < 0 else []
         self._closed_until = max(self._closed_until, self.newest)
@@ -277,23 +291,22 @@ class Segmenter:
         return self._take(self._cutter.finish())
 
     @staticmethod
-    def _take(segments: list[tuple[int, list[tuple[float, str, tuple[dict[str, Observation],
-                                                                     str | None]]]]],
+    def _take(segments: list[Segment[tuple[dict[str, Observation], str | None]]],
               ) -> list[RawDemonstration]:
         demos = []
-        for index, items in segments:
+        for segment in segments:
             times: list[float] = []
             frames: list[dict[str, Observation]] = []
             salients: list[str | None] = []
-            for t, _source, (observations, salient) in items:
+            for t, _source, (observations, salient) in segment.items:
                 if times and t == times[-1]:  # two sources at one instant: one frame
                     frames[-1].update(observations)
                     continue
                 times.append(t)
                 frames.append(dict(observations))
                 salients.append(salient)
-            demos.append(frames_to_demonstration(index, times, frames,
-                                                 _salient_of(salients)))
+            demos.append(frames_to_demonstration(segment.index, times, frames,
+                                                 _salient_of(salients), segment.start_s))
         return demos
 
 
@@ -312,6 +325,7 @@ def frames_to_demonstration(
     times: list[float],
     frames: list[dict[str, Observation]],
     salient: str | None,
+    start_s: float | None = None,
 ) -> RawDemonstration:
     """Per-frame observation dicts -> arrays with NaN where an object was not seen."""
     names = sorted({name for frame in frames for name in frame})
@@ -328,6 +342,7 @@ def frames_to_demonstration(
         positions=positions,
         orientations=orientations,
         salient=salient,
+        start_s=start_s,
     )
 
 

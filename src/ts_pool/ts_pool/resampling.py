@@ -103,6 +103,11 @@ def resample(demo: RawDemonstration, config: ResampleConfig) -> ResampledDemonst
     t = np.asarray(demo.times, dtype=float)
     if t.size < 2 or not np.all(np.diff(t) > 0):
         raise DemonstrationRejected(demo.index, f'needs >= 2 increasing time stamps, has {t.size}')
+    if demo.start_s is not None and t[0] - demo.start_s > config.max_gap_s:
+        raise DemonstrationRejected(
+            demo.index, f'first frame {t[0] - demo.start_s:.2f} s after its start boundary '
+            f'(> max_gap_s {config.max_gap_s} s): recorded from its middle on (a pool started '
+            'or restarted inside it)')
     duration = float(t[-1] - t[0])
     if duration < config.min_duration_s:
         raise DemonstrationRejected(

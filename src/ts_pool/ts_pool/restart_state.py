@@ -11,7 +11,8 @@ Layout of ``state_dir``: one closed bag per demonstration, ``<seq>_demonstration
 one, as in the node). Each bag holds two messages:
 
 - ``/task_space_pool/restart/demonstration`` (``std_msgs/msg/String``): YAML with ``index``,
-  ``salient``, ``objects`` (column order) and ``frames``;
+  ``salient``, ``objects`` (column order), ``frames`` and ``start_s`` (the start boundary's
+  stamp, null if unstamped);
 - ``/task_space_pool/restart/samples`` (``std_msgs/msg/Float64MultiArray``): a (frames,
   1 + 7 * objects) row-major table, per row the time (s) and per object x, y, z (m) and the
   quaternion x, y, z, w; NaN = not seen. float64 values are carried exactly.
@@ -75,7 +76,9 @@ def encode_demonstration(demo: RawDemonstration) -> tuple[bytes, bytes]:
         table[:, 1 + _COLUMNS * k:4 + _COLUMNS * k] = demo.positions[name]
         table[:, 4 + _COLUMNS * k:1 + _COLUMNS * (k + 1)] = demo.orientations[name]
     text = yaml.safe_dump({'index': int(demo.index), 'salient': demo.salient,
-                           'objects': names, 'frames': int(n)}, sort_keys=False)
+                           'objects': names, 'frames': int(n),
+                           'start_s': None if demo.start_s is None else float(demo.start_s)},
+                          sort_keys=False)
     t = TYPESTORE.types
     description = t[STRING](data=text)
     layout = t['std_msgs/msg/MultiArrayLayout'](
@@ -96,6 +99,7 @@ def decode_demonstration(description: bytes, samples: bytes) -> RawDemonstration
         meta = yaml.safe_load(text)
         index, salient = int(meta['index']), meta['salient']
         names, n = [str(o) for o in meta['objects']], int(meta['frames'])
+        start_s = None if meta.get('start_s') is None else float(meta['start_s'])
     except (yaml.YAMLError, KeyError, TypeError, ValueError) as err:
         raise PoolError(f'restart state description is malformed ({err}): {text!r}') from None
     data = np.asarray(TYPESTORE.deserialize_cdr(bytes(samples), FLOAT64_ARRAY).data,
@@ -110,7 +114,7 @@ def decode_demonstration(description: bytes, samples: bytes) -> RawDemonstration
     orientations = {name: table[:, 4 + _COLUMNS * k:1 + _COLUMNS * (k + 1)].copy()
                     for k, name in enumerate(names)}
     return RawDemonstration(index, table[:, 0].copy(), positions, orientations,
-                            None if salient is None else str(salient))
+                            None if salient is None else str(salient), start_s)
 
 
 class RestartState:

@@ -148,8 +148,9 @@ class SelectorNode(Node):
 
         if not segments:
             return
-        for index, items in segments:
-            samples = [(t, costs) for t, _source, costs in items]
+        for segment in segments:
+            index = segment.index
+            samples = [(t, costs) for t, _source, costs in segment.items]
             try:
                 self._traces[index] = costs_to_trace(samples)
             except HumanModelError as err:
