@@ -128,3 +128,24 @@ def test_scene_object_files_load_with_their_priors() -> None:
         config = pipeline_config_from_parameters(load_parameters(path)).tracker
         assert any(o.shape != 'none' for o in config.objects), path
         assert config.names == ('red', 'green', 'blue', 'yellow')
+
+
+def test_dilation_of_the_predicted_covariance_follows_the_area_growth() -> None:
+    """An ellipse of semi-axes 20 and 8 px grown by 0.5 px all round: the dilated prediction has
+    the anisotropic part of the grown ellipse's covariance (a grown mask is not read as a yaw)."""
+    from ts_tracker.shape_prior import _dilated
+
+    def ellipse(a: float, b: float, angle: float) -> tuple[np.ndarray, float]:
+        R = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
+        return R @ np.diag([a * a / 4.0, b * b / 4.0]) @ R.T, math.pi * a * b
+
+    cov, area = ellipse(20.0, 8.0, 0.4)
+    grown, grown_area = ellipse(20.5, 8.5, 0.4)
+    out = _dilated(cov[None], np.array([area]), np.array([grown_area]))[0]
+
+    def aniso(m: np.ndarray) -> np.ndarray:
+        return np.array([m[0, 0] - m[1, 1], 2.0 * m[0, 1]])
+
+    change = aniso(grown) - aniso(cov)
+    np.testing.assert_allclose(aniso(out) - aniso(cov), change, rtol=0.1)
+    assert np.trace(out) == pytest.approx(np.trace(grown), rel=0.01)

@@ -126,6 +126,12 @@ class ShapePrior:
     def predict(self, centre: Array, up: Array, yaws: Array) -> tuple[Array, Array, Array]:
         """Per view (left, right) and candidate yaw: silhouette centroid (2, K, 2) and
         covariance (2, K, 2, 2) in rectified pixels, and the projected centre (2, 2)."""
+        c, cov, projected, _ = self._predict(centre, up, yaws)
+        return c, cov, projected
+
+    def _predict(self, centre: Array, up: Array, yaws: Array
+                 ) -> tuple[Array, Array, Array, Array]:
+        """:meth:`predict` and the silhouette areas (2, K) (px^2)."""
         R = self._rotations(up, yaws)  # (K, 3, 3)
         points = self._local @ R.transpose(0, 2, 1) + centre  # (K, V, 3)
         left = self.rig.left
@@ -156,16 +162,22 @@ class ShapePrior:
         cov[..., 0, 1] = cov[..., 1, 0] = (w * sxy).sum(-1) / area - c[..., 0] * c[..., 1]
         q = centre - offsets
         projected = np.column_stack([fx * q[:, 0] / q[:, 2] + cx, fy * q[:, 1] / q[:, 2] + cy])
-        return c, cov, projected
+        return c, cov, projected, area
 
     # -- correction ------------------------------------------------------------------------------
-    def fit(self, centre: Array, up: Array, cov_left: Array, cov_right: Array
-            ) -> tuple[float, Array]:
+    def fit(self, centre: Array, up: Array, cov_left: Array, cov_right: Array,
+            areas: tuple[float, float] | None = None) -> tuple[float, Array]:
         """The yaw whose predicted silhouette covariances match the observed ones best (a
         coarse search over the symmetry period, then a fine one around the best) and, for that
         yaw, each view's offset (2, 2) of the silhouette centroid from the projected centre.
         With ``full_search_every`` > 0, only the fine search around the previous frame's yaw runs
-        between full searches (faster, but a yaw jump is then followed only at the next one)."""
+        between full searches (faster, but a yaw jump is then followed only at the next one).
+
+        With the observed silhouette ``areas`` (left, right; px^2), the predicted covariances are
+        first dilated by the observed growth of the silhouette: a segmentation or blur that
+        grows a silhouette by delta px all round adds delta * cov^(1/2) to its covariance (exact
+        for an ellipse), which is anisotropic for an elongated silhouette and would otherwise be
+        read as a yaw; delta = (observed - predicted area) / perimeter."""
         observed = np.stack([cov_left, cov_right])[:, None]  # (2, 1, 2, 2)
         scale = np.trace(observed, axis1=-2, axis2=-1)
         best = 0.0
@@ -182,7 +194,9 @@ class ShapePrior:
             if len(grid) == 0:
                 continue
             yaws = grid if k == 0 else best + grid
-            c, cov, projected = self.predict(centre, up, yaws)
+            c, cov, projected, area = self._predict(centre, up, yaws)
+            if areas is not None:
+                cov = _dilated(cov, area, np.asarray(areas, float)[:, None])
             # a threshold or blur dilates the observed mask: compare the anisotropic parts
             d = cov - observed
             cost = (((d[..., 0, 0] - d[..., 1, 1]) / scale) ** 2
@@ -207,6 +221,7 @@ class ShapePrior:
     def correct(
         self, centroid_left: Array, centroid_right: Array, cov_left: Array, cov_right: Array,
         up: Array, iterations: int = 2, settle_m: float = 0.002,
+        areas: tuple[float, float] | None = None,
     ) -> Array:
         """The solid's centre (3,) in the left rectified frame from the observed rectified
         centroids (2,) and covariances (2, 2) of both views; ``up`` (3,) is world z
@@ -216,7 +231,7 @@ class ShapePrior:
         uv_left = np.asarray(centroid_left, float)
         uv_right = np.asarray(centroid_right, float)
         centre = self.rig.points_from_rectified(uv_left, uv_right)[0]
-        yaw, bias = self.fit(centre, up, cov_left, cov_right)
+        yaw, bias = self.fit(centre, up, cov_left, cov_right, areas)
         for k in range(iterations):
             if k > 0:
                 c, _, projected = self.predict(centre, up, np.array([yaw]))
@@ -226,3 +241,22 @@ class ShapePrior:
             if float(np.linalg.norm(centre - previous)) < settle_m:
                 break
         return centre
+
+
+def _dilated(cov: Array, area: Array, observed_area: Array) -> Array:
+    """Covariances (..., 2, 2) of silhouettes of ``area`` grown all round until they have
+    ``observed_area``: + delta * cov^(1/2), delta = area growth / perimeter (of the ellipse of
+    the same second moments)."""
+    a, b, c = cov[..., 0, 0], cov[..., 0, 1], cov[..., 1, 1]
+    det = np.maximum(a * c - b * b, 1e-12)
+    root_det = np.sqrt(det)
+    norm = np.sqrt(np.maximum(a + c + 2.0 * root_det, 1e-12))
+    # semi-axes A, B = 2 sqrt(lambda); perimeter about 2 pi sqrt((A^2 + B^2) / 2)
+    perimeter = 2.0 * math.pi * np.sqrt(2.0 * (a + c))
+    delta = (observed_area - area) / perimeter
+    out = cov.copy()
+    out[..., 0, 0] += delta * (a + root_det) / norm
+    out[..., 1, 1] += delta * (c + root_det) / norm
+    out[..., 0, 1] += delta * b / norm
+    out[..., 1, 0] = out[..., 0, 1]
+    return out

@@ -174,7 +174,8 @@ class StereoMatcher:
         # below the middle of its height; ts_sim's ground truth uses the same point)
         rl, rr = left[i], right[j]
         if prior is not None and up is not None:
-            position = prior.correct(rl.centroid, rr.centroid, rl.covariance, rr.covariance, up)
+            position = prior.correct(rl.centroid, rr.centroid, rl.covariance, rr.covariance, up,
+                                     areas=(rl.blob.area, rr.blob.area))
         else:
             position = self.rig.points_from_rectified(rl.centroid, rr.centroid)[0]
         axis = self._axis(rl, rr, position) if elongated else None
