@@ -3,9 +3,10 @@
 Measures what issue 3 asks: 3D position RMSE for objects 0.8-1.5 m from the cameras (also while
 the head moves), axis error of elongated objects, detection rate of objects that are fully in
 both views and not occluded, and how fast the shaken object becomes salient. Occlusion and
-visibility are decided geometrically from the ground truth: each object is a sphere of its
-bounding sphere, projected with the calibration and the head pose of the frame; two upright
-objects whose bounding cylinders intersect (an object inside a container) occlude each other.
+visibility are decided geometrically from the ground truth: each object is its bounding sphere,
+projected (26 points of it) with the calibration and the head pose of the frame, and must stay
+2 px from the image border; two upright objects whose bounding cylinders intersect (an object
+inside a container) occlude each other.
 """
 
 from __future__ import annotations
@@ -72,6 +73,17 @@ class BagAccuracy:
     frames: int
 
 
+def _sphere_directions() -> Array:
+    """Unit vectors (26, 3) to the corners, edge and face centres of a cube, scaled by 1.08 so
+    that the projected points bound the projected sphere between them."""
+    d = np.array([v for v in itertools.product((-1.0, 0.0, 1.0), repeat=3) if any(v)])
+    return 1.08 * d / np.linalg.norm(d, axis=1, keepdims=True)
+
+
+_SPHERE_DIRECTIONS = _sphere_directions()
+_BORDER_MARGIN_PX = 2.0  # the tracker drops blobs that reach its border margin (1 px)
+
+
 def _upright_cylinder(scale: Array, quaternion: Array) -> tuple[float, float] | None:
     """Radius and half height (m) of the vertical cylinder around an upright object of extent
     ``scale``, or None when its axis is tilted more than 10 degrees."""
@@ -119,9 +131,13 @@ def _visibility(
                 inside[name] = False
                 continue
             uv = camera.project_raw(pc[None])[0]
-            r = camera.fx * radii[name] / pc[2]
+            # the bounding sphere's image: off the optical axis and through the lens distortion
+            # it is larger than f r / z, so project points of the sphere itself
+            rim = camera.project_raw(pc + radii[name] * _SPHERE_DIRECTIONS)
+            r = float(np.linalg.norm(rim - uv, axis=1).max())
             discs[name] = (uv, r, pc[2])
-            if not camera.in_image((uv - r)[None])[0] or not camera.in_image((uv + r)[None])[0]:
+            if (pc[2] - radii[name] <= 0.05
+                    or not camera.in_image(rim, margin=_BORDER_MARGIN_PX).all()):
                 inside[name] = False
         for a, (ua, ra, za) in discs.items():
             for b, (ub, rb, zb) in discs.items():
