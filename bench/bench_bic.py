@@ -99,7 +99,7 @@ def run(cases: list[tuple[str, np.ndarray]], label: str) -> dict[str, float]:
     return {'agree': agree, 'n': n, 'wall': we / wf, 'cpu': ce / cf, 'sums': (we, wf, ce, cf)}
 
 
-def timing_10x200x7() -> None:
+def timing_10x200x7(repeats: int = 5) -> None:
     from ts_reproduction.learning import LearningInput, TaskSpaceSpec, learn_movement
 
     pool, res = scenario_aligned('leapfrog', 0, n_demos=10)
@@ -112,15 +112,16 @@ def timing_10x200x7() -> None:
     dims = [pool.dimension_names[c] for c in cols]
     specs = [TaskSpaceSpec.parse(n) for n in names]
     t = np.linspace(0.0, float(res.times[-1]), 200)
-    times = []
-    for _ in range(5):
-        w0 = time.perf_counter()
+    times, cpu = [], []
+    for _ in range(repeats):
+        w0, c0 = time.perf_counter(), time.process_time()
         mv = learn_movement(LearningInput(t, Y, dims, specs))  # product default n_init
         times.append(time.perf_counter() - w0)
+        cpu.append(time.process_time() - c0)
     print(f'== GMM + BIC (fast, learn_movement defaults) + GMR, {Y.shape[0]} demos x '
-          f'{Y.shape[1]} samples x {Y.shape[2]} dims: median {np.median(times):.3f} s, '
-          f'min {np.min(times):.3f} s '
-          f'(K={mv.order.n_components})')
+          f'{Y.shape[1]} samples x {Y.shape[2]} dims: wall median {np.median(times):.3f} s, '
+          f'min {np.min(times):.3f} s; CPU median {np.median(cpu):.3f} s '
+          f'(K={mv.order.n_components}, {repeats} repeats, load {os.getloadavg()[0]:.2f})')
 
 
 def main() -> None:
@@ -136,9 +137,10 @@ def main() -> None:
     p.add_argument('--proxy-reg-covar', type=float, default=None)
     p.add_argument('--skip-timing', action='store_true', help='no 10 x 200 x 7 timing')
     p.add_argument('--only-timing', action='store_true', help='only the 10 x 200 x 7 timing')
+    p.add_argument('--repeats', type=int, default=5, help='repeats of the 10 x 200 x 7 timing')
     args = p.parse_args()
     if args.only_timing:
-        timing_10x200x7()
+        timing_10x200x7(args.repeats)
         return
     p_fast = {'decimation': args.decimation, 'proxy_iter': args.proxy_iter,
               'patience': args.patience, 'prune_bic': args.prune_bic,
@@ -155,7 +157,7 @@ def main() -> None:
     print(f'== all: same K in {tot[0]}/{tot[1]} ({100 * tot[0] / tot[1]:.0f} %), speed-up wall '
           f'{we / wf:.2f}x, CPU {ce / cf:.2f}x (CPU exhaustive {ce:.1f} s, fast {cf:.1f} s)')
     if not args.skip_timing:
-        timing_10x200x7()
+        timing_10x200x7(args.repeats)
     print(f'# load average at end: {os.getloadavg()[0]:.2f}')
 
 
