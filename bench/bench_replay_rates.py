@@ -34,7 +34,7 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 RELIABLE_50 = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 INPUTS = ('/stereo/left/image_raw/compressed', '/stereo/right/image_raw/compressed',
           '/stereo/left/camera_info', '/stereo/right/camera_info', '/head/joint_states',
-          '/demonstration/index')
+          '/demonstration/boundary', '/demonstration/index')
 
 
 def replay(graph: RosGraph, bag: Path, rate: float, n_demos: int) -> dict:

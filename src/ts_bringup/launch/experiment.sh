@@ -81,6 +81,7 @@ if [ "${#inputs[@]}" -eq 0 ] || ! has /demonstration/index; then
 else
   data_missing=0
 fi
+has /demonstration/boundary && inputs+=(/demonstration/boundary)
 has /demonstration/index && inputs+=(/demonstration/index)
 if [ "$data_missing" -eq 1 ]; then
   problems+=("bag $bag has neither stereo images, /tracker/objects nor /mocap/markers with /demonstration/index: nothing to learn from")
@@ -105,7 +106,7 @@ config_of() {
 }
 
 outputs=(/tracker/objects /attention/salient_object /attention/saliency /head_controller/commands
-         /demonstration/index /task_space_pool/demonstrations /task_space_pool/description
+         /demonstration/boundary /demonstration/index /task_space_pool/demonstrations /task_space_pool/description
          /task_space_selector/scores /task_space_selector/selection /task_space_selector/blending
          /human_model/joint_states /human_model/costs /reproduction/joint_trajectory
          /reproduction/task_path)
