@@ -2,10 +2,11 @@
 final selection and scores equal ``ts_select --json`` on the same bag (relative difference
 <= 1e-6).
 
-The replayed bag holds ``/tracker/objects`` (written from the simulated teacher), so the tracker
-is not in the loop. The selector recovers from the latched pool topics alone; the pool recovers
-from its restart state (``state_dir``). The pool is killed between two demonstrations (a kill
-inside one loses that demonstration's frames before the restart; docs/robustness.md).
+The replayed bag holds ``/tracker/objects`` (written from the simulated teacher, with the
+tracker's transient-local history QoS), so the tracker is not in the loop. The selector recovers
+from the latched pool topics alone; the pool from its restart state (``state_dir``) and the
+publishers' histories (object frames, stamped boundaries), killed between two demonstrations
+and inside one.
 """
 
 from __future__ import annotations
@@ -131,9 +132,44 @@ def test_pool_killed_and_restarted_mid_replay_recovers_from_its_state(
 
 
 @pytest.mark.timeout(120)
+def test_pool_killed_inside_a_demonstration_recovers_from_the_history(
+        ros_graph, tmp_path: Path) -> None:
+    """Killed while a demonstration runs: the frames it missed come from the publisher's history
+    (``/tracker/objects`` is transient local with a history, as the tracker offers it), the
+    boundaries from their latched history, the closed demonstrations from the restart state."""
+    demos = generate_demonstrations(load_scenario('leapfrog'), np.random.default_rng(35),
+                                    N_DEMOS, noise_m=0.002)
+    bag = write_track_bag(tmp_path / 'leapfrog_tracks', demos, pause_s=1.0)
+    offline = json.loads(ros_graph.run('ts_select', str(bag), '--json', check=True).stdout)
+    state = tmp_path / 'pool_state'
+    pool_args = ('--ros-args', '-p', f'state_dir:={state}')
+    ros_graph.start('pool', 'pool', *pool_args)
+    ros_graph.start('selector', 'selector')
+    ros_graph.wait_log('pool', 'reloaded 0 demonstrations')
+    ros_graph.wait_log('selector', 'selector ready')
+    _play(ros_graph, bag, '1')
+    # demonstration 1 is handed out 1 s (boundary_grace_s) after its end, when demonstration 2
+    # starts (1 s pauses); 0.8 s later it runs (about 3 s long)
+    ros_graph.wait_log('pool', 'pool published: 2 demonstrations', timeout=60)
+    time.sleep(0.8)
+    ros_graph.signal('pool', signal.SIGKILL)
+    assert ros_graph.wait_exit('pool', timeout=5) == -signal.SIGKILL
+    ros_graph.start('pool_restarted', 'pool', *pool_args)
+    ros_graph.wait_log('pool_restarted', 'reloaded 2 demonstrations', timeout=15)
+    assert ros_graph.wait_exit('play', timeout=60) == 0
+    ros_graph.wait_log('selector', f'from {N_DEMOS} demonstrations', timeout=30)
+    log = ros_graph.processes['pool_restarted'].log()
+    assert 'rejected' not in log, log
+    worst = worst_difference(*latest_selection(ros_graph.env), offline)
+    print(f'pool killed inside a demonstration: worst relative score difference {worst:.3g}')
+    assert worst <= 1e-6
+
+
+@pytest.mark.timeout(120)
 def test_pool_restarted_without_state_loses_the_earlier_demonstrations(
         ros_graph, track_bag) -> None:
-    """The control: without ``state_dir`` the restarted pool only has what came after."""
+    """The control: without ``state_dir`` the restarted pool only has what came after (it reads
+    no publisher history then: the salient object of past demonstrations is not stamped)."""
     bag, _ = track_bag
     ros_graph.start('pool', 'pool')
     ros_graph.wait_log('pool', 'pool ready')

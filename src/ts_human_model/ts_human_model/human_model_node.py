@@ -79,10 +79,12 @@ class HumanModelNode(Node):
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.joint_pub = self.create_publisher(JointState, '/human_model/joint_states', reliable)
-        self.costs_pub = self.create_publisher(DiagnosticArray, '/human_model/costs', reliable)
-        self.hands_pub = self.create_publisher(
-            MarkerArray, '/human_model/hands',
-            QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
+        # hands and costs keep a history (transient local, 20 s at 100 Hz): a restarted pool or
+        # selector gets the samples it missed; volatile readers match as before
+        history = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.costs_pub = self.create_publisher(DiagnosticArray, '/human_model/costs', history)
+        self.hands_pub = self.create_publisher(MarkerArray, '/human_model/hands', history)
         # the index first: when both are ready the executor takes them in creation order, and a
         # bag logs an index change before the marker frame of the same instant
         self.create_subscription(Int32, '/demonstration/index', self._on_index_message, latched)

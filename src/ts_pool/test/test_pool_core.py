@@ -301,3 +301,21 @@ def test_a_demonstration_recorded_from_its_middle_is_rejected() -> None:
         resample(late, ResampleConfig(max_gap_s=1.0))
     late.start_s = 2.45  # one frame period after the boundary: a complete demonstration
     assert resample(late, ResampleConfig(max_gap_s=1.0)).times.size > 1
+
+
+def test_history_recovers_the_running_demonstration_only() -> None:
+    """A node started late gets latched boundaries and a publisher's frame history: the
+    demonstration still running is recovered, one that had ended is not (its salient object is
+    not known any more), and reloaded ones are skipped."""
+    seg = Segmenter()
+    seg.skip({0})
+    obs = {'red': (np.zeros(3), UP)}
+    for stamp, index in ((1.0, 0), (2.0, -1), (3.0, 1), (4.0, -1), (5.0, 2)):
+        seg.historical_boundary(stamp, index)
+    got = []
+    for k in range(60):  # the history, then live frames
+        got += seg.observe(1.05 + 0.1 * k, obs)
+    got += seg.boundary(6.5, -1)
+    got += seg.observe(6.6, obs)
+    assert [d.index for d in got] == [2]
+    assert got[0].times[0] == pytest.approx(5.05) and got[0].start_s == 5.0

@@ -15,6 +15,7 @@ from .conversions import BOUNDARY_DEPTH, BOUNDARY_TOPIC, boundary_from_message
 from .errors import PoolError
 
 BoundaryCallback = Callable[[float, int], None]
+HistoryAwareCallback = Callable[[float, int, bool], None]
 
 
 def boundary_qos() -> QoSProfile:
@@ -40,3 +41,18 @@ def subscribe_boundaries(node: Node, callback: BoundaryCallback) -> Subscription
     return node.create_subscription(Header, BOUNDARY_TOPIC,
                                     lambda msg: on_boundary_message(node, msg, callback),
                                     boundary_qos())
+
+
+def subscribe_boundaries_with_history(node: Node, started_ns: int,
+                                      callback: HistoryAwareCallback) -> Subscription:
+    """Like :func:`subscribe_boundaries`; ``callback(stamp_s, index, historical)`` where
+    ``historical`` says the publisher sent it before ``started_ns`` (wall clock, ns: the node's
+    start), i.e. it comes from the latched history."""
+
+    def on_message(msg: Header, info: object) -> None:
+        sent = info.get('source_timestamp') if isinstance(info, dict) else getattr(
+            info, 'source_timestamp', None)
+        historical = bool(sent) and int(sent) < started_ns
+        on_boundary_message(node, msg, lambda stamp, index: callback(stamp, index, historical))
+
+    return node.create_subscription(Header, BOUNDARY_TOPIC, on_message, boundary_qos())

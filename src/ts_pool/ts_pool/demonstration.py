@@ -94,6 +94,7 @@ class BoundaryCutter(Generic[T]):
         self._items: list[tuple[float, str, T]] = []
         self._newest: dict[str, float] = {}
         self._closed_until = -math.inf
+        self._skip: set[int] = set()
         self.late = 0
         self.stamped = False
 
@@ -122,6 +123,17 @@ class BoundaryCutter(Generic[T]):
             return 0
         start = self._bounds[-1].stamp
         return len(self._items) - bisect.bisect_left(self._items, start, key=lambda e: e[0])
+
+    def skip(self, indices: set[int]) -> None:
+        """Never hand out these demonstrations (a restarted pool has them from its restart
+        state; a publisher's history may deliver their frames again)."""
+        self._skip |= {int(i) for i in indices}
+
+    def skip_ended_by(self, stamp_s: float) -> None:
+        """Never hand out the demonstrations that end at or before ``stamp_s``."""
+        for start, end in zip(self._bounds, self._bounds[1:], strict=False):
+            if start.index >= 0 and end.stamp <= stamp_s:
+                self._skip.add(start.index)
 
     def boundary(self, stamp_s: float, index: int) -> None:
         """A stamped boundary: demonstration ``index`` (< 0: none) from ``stamp_s`` on. The
@@ -184,7 +196,7 @@ class BoundaryCutter(Generic[T]):
                     break
                 lo = bisect.bisect_left(self._items, start.stamp, key=lambda e: e[0])
                 hi = bisect.bisect_left(self._items, end.stamp, key=lambda e: e[0])
-                if hi > lo:
+                if hi > lo and start.index not in self._skip:
                     out.append(Segment(start.index, None if start.complete else start.stamp,
                                        self._items[lo:hi]))
                 del self._items[:hi]
@@ -199,7 +211,7 @@ class BoundaryCutter(Generic[T]):
         if self._bounds and self._bounds[0].index >= 0:
             start = self._bounds[0]
             lo = bisect.bisect_left(self._items, start.stamp, key=lambda e: e[0])
-            if lo < len(self._items):
+            if lo < len(self._items) and start.index not in self._skip:
                 out.append(Segment(start.index, None if start.complete else start.stamp,
                                    self._items[lo:]))
         self._items = []
@@ -261,6 +273,19 @@ class Segmenter:
     def late_frames(self) -> int:
         """Frames dropped because their demonstration had been handed out already."""
         return self._cutter.late
+
+    def skip(self, indices: set[int]) -> None:
+        """Never hand out these demonstrations again (reloaded from the restart state)."""
+        self._cutter.skip(indices)
+
+    def historical_boundary(self, stamp_s: float, index: int) -> list[RawDemonstration]:
+        """A boundary sent before this segmenter's node existed (a latched history): the
+        demonstrations that had ended by then are not recovered from frames that a publisher's
+        history may deliver, because their salient object (unstamped) is not known any more;
+        the one still running is."""
+        demos = self.boundary(stamp_s, index)
+        self._cutter.skip_ended_by(stamp_s)
+        return demos
 
     def salient(self, name: str) -> None:
         """A ``/attention/salient_object`` value ('' = none)."""

@@ -14,6 +14,8 @@ logged (throttled) and dropped; the node keeps running.
 
 from __future__ import annotations
 
+import time
+
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
@@ -23,7 +25,7 @@ from std_msgs.msg import Int32, String
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
 
-from .boundary_subscription import subscribe_boundaries
+from .boundary_subscription import subscribe_boundaries_with_history
 from .conversions import pool_to_messages, tracker_objects
 from .demonstration import RawDemonstration, Segmenter
 from .errors import PoolError
@@ -42,6 +44,7 @@ def latched(depth: int) -> QoSProfile:
 RELIABLE_1000 = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                            reliability=ReliabilityPolicy.RELIABLE,
                            durability=DurabilityPolicy.VOLATILE)
+HISTORY_1000 = latched(1000)
 
 
 class PoolNode(Node):
@@ -91,10 +94,18 @@ class PoolNode(Node):
             self.create_subscription(MarkerArray, topic,
                                      lambda msg, topic=topic: self._on_objects(msg, topic),
                                      RELIABLE_1000)
+            # a second, transient-local reader gets a publisher's history (the frames of the
+            # open demonstration a restarted pool missed); it matches only publishers that keep
+            # one, and a frame that comes on both is merged by its stamp. Demonstrations that
+            # had ended before the start are not taken from it (``historical_boundary``).
+            self.create_subscription(
+                MarkerArray, topic,
+                lambda msg, topic=topic: self._on_objects(msg, f'{topic} (history)'),
+                HISTORY_1000)
         self.create_subscription(String, '/attention/salient_object', self._on_salient,
                                  latched(1))
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
-        subscribe_boundaries(self, self._on_boundary)
+        subscribe_boundaries_with_history(self, time.time_ns(), self._on_boundary)
         timer = min(0.25, self._grace / 2)
         if self._finalize_after > 0:
             timer = min(timer, self._finalize_after / 2)
@@ -109,6 +120,7 @@ class PoolNode(Node):
             for problem in loaded.problems:
                 self.get_logger().warning(problem)
             self._demos = loaded.demonstrations
+            self._segmenter.skip({d.index for d in self._demos})
             self.get_logger().info(f'restart state {state_dir}: reloaded {len(self._demos)} '
                                    'demonstrations')
             if self._demos:
@@ -139,8 +151,11 @@ class PoolNode(Node):
     def _on_index(self, msg: Int32) -> None:
         self._add(self._segmenter.index(int(msg.data)))
 
-    def _on_boundary(self, stamp: float, index: int) -> None:
-        self._add(self._segmenter.boundary(stamp, index))
+    def _on_boundary(self, stamp: float, index: int, historical: bool) -> None:
+        if historical:
+            self._add(self._segmenter.historical_boundary(stamp, index))
+        else:
+            self._add(self._segmenter.boundary(stamp, index))
 
     def _on_timer(self) -> None:
         now = self.get_clock().now()

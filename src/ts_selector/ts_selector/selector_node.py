@@ -103,14 +103,20 @@ class SelectorNode(Node):
         self.create_subscription(String, '/task_space_pool/description', self._on_description,
                                  latched(1))
         # deep (10 s at 100 Hz): costs keep arriving while a selection runs
-        self.create_subscription(DiagnosticArray, '/human_model/costs', self._on_costs,
+        self.create_subscription(DiagnosticArray, '/human_model/costs',
+                                 lambda msg: self._on_costs(msg, 'costs'),
                                  QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
+        # the human model keeps a history (transient local): a restarted selector gets the
+        # samples it missed; a sample that comes on both readers is used once
+        self.create_subscription(DiagnosticArray, '/human_model/costs',
+                                 lambda msg: self._on_costs(msg, 'costs (history)'),
+                                 latched(1000))
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
         subscribe_boundaries(self, self._on_boundary)
         self.create_timer(0.25, self._on_timer)
         self.get_logger().info('selector ready')
 
-    def _on_costs(self, msg: DiagnosticArray) -> None:
+    def _on_costs(self, msg: DiagnosticArray, source: str) -> None:
         from ts_human_model.conversions import diagnostics_to_costs
         from ts_human_model.errors import HumanModelError
 
@@ -120,7 +126,7 @@ class SelectorNode(Node):
             self.get_logger().warning(f'dropped /human_model/costs message: {err}',
                                       throttle_duration_sec=5.0)
             return
-        self._costs.add(t, costs, 'costs')
+        self._costs.add(t, costs, source)
         self._add_traces(self._costs.ready())
 
     def _on_index(self, msg: Int32) -> None:
@@ -150,7 +156,16 @@ class SelectorNode(Node):
             return
         for segment in segments:
             index = segment.index
-            samples = [(t, costs) for t, _source, costs in segment.items]
+            late = segment.items[0][0] - segment.start_s if segment.start_s is not None else 0.0
+            if late > 1.0:  # e.g. restarted, and the human model's history was too short
+                self.get_logger().warning(
+                    f'demonstration {index}: no cost trace: its first cost sample is {late:.2f} '
+                    's after its start boundary (recorded from its middle on)')
+                continue
+            samples: list = []
+            for t, _source, costs in segment.items:
+                if not samples or t > samples[-1][0]:
+                    samples.append((t, costs))
             try:
                 self._traces[index] = costs_to_trace(samples)
             except HumanModelError as err:

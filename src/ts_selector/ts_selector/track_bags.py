@@ -33,7 +33,9 @@ def write_track_bag(path: str | Path, demonstrations: Sequence[Any], pause_s: fl
     out = Path(path)
     t0 = 1.0
     with BagWriter(out) as w:
-        w.add_topic(OBJECTS, 'visualization_msgs/msg/MarkerArray', 'reliable')
+        # as the tracker offers it: transient local with a history (late joiners catch up)
+        w.add_topic(OBJECTS, 'visualization_msgs/msg/MarkerArray',
+                    QosSpec(durability='transient_local', depth=600))
         w.add_topic(SALIENT, 'std_msgs/msg/String', 'latched')
         w.add_topic(INDEX, 'std_msgs/msg/Int32', 'latched')
         w.add_topic(BOUNDARY_TOPIC, BOUNDARY_TYPE,

@@ -61,3 +61,4 @@ tracker:
     pan_joint: head_pan
     tilt_joint: head_tilt
     warn_throttle_s: 2.0
+    history_depth: 600

@@ -48,6 +48,8 @@ NODE_PARAMETERS = {
     'pan_joint': ('head_pan', 'name of the pan joint in /head/joint_states'),
     'tilt_joint': ('head_tilt', 'name of the tilt joint in /head/joint_states'),
     'warn_throttle_s': (2.0, 'at most one warning per problem in this many seconds'),
+    'history_depth': (600, '/tracker/objects frames kept for late joiners (transient local): a '
+                           'pool restarted within this many frames gets what it missed'),
 }
 
 
@@ -99,7 +101,14 @@ class TrackerNode(Node):
         self._stamp_rate = 1.0  # image stamp seconds per wall-clock second (replay rate)
         self.frames = 0
 
-        self.pub_objects = self.create_publisher(MarkerArray, '/tracker/objects', RELIABLE_50)
+        # transient local with a history: volatile readers match as before, and a restarted
+        # pool gets the frames it missed (docs/robustness.md)
+        self.pub_objects = self.create_publisher(
+            MarkerArray, '/tracker/objects',
+            QoSProfile(depth=max(1, int(self.get_parameter('history_depth').value)),
+                       reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL,
+                       history=HistoryPolicy.KEEP_LAST))
         self.pub_salient = self.create_publisher(String, '/attention/salient_object', LATCHED)
         self.pub_saliency = self.create_publisher(DiagnosticArray, '/attention/saliency',
                                                   RELIABLE_10)
