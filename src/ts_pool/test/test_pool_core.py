@@ -319,3 +319,21 @@ def test_history_recovers_the_running_demonstration_only() -> None:
     got += seg.observe(6.6, obs)
     assert [d.index for d in got] == [2]
     assert got[0].times[0] == pytest.approx(5.05) and got[0].start_s == 5.0
+
+
+def test_a_recovered_demonstration_takes_the_salient_object_it_is_given() -> None:
+    """History frames may arrive after the next salient object was announced: a demonstration
+    that ran when the node joined takes the salient object set for it (the pool node finds it
+    from the send times of the latched salient and boundary histories)."""
+    seg = Segmenter()
+    obs = {'red': (np.zeros(3), UP), 'green': (np.ones(3), UP)}
+    seg.historical_boundary(1.0, 2)
+    seg.set_salient(2, 'red')
+    seg.boundary(3.0, -1)
+    seg.salient('green')  # announced for the next demonstration, before the history came
+    got = []
+    for k in range(15):
+        got += seg.observe(1.05 + 0.1 * k, obs, 'history')
+    got += seg.observe(3.1, obs, 'history')
+    [demo] = got
+    assert demo.salient == 'red'

@@ -15,7 +15,7 @@ from .conversions import BOUNDARY_DEPTH, BOUNDARY_TOPIC, boundary_from_message
 from .errors import PoolError
 
 BoundaryCallback = Callable[[float, int], None]
-HistoryAwareCallback = Callable[[float, int, bool], None]
+HistoryAwareCallback = Callable[[float, int, int | None], None]
 
 
 def boundary_qos() -> QoSProfile:
@@ -43,16 +43,20 @@ def subscribe_boundaries(node: Node, callback: BoundaryCallback) -> Subscription
                                     boundary_qos())
 
 
-def subscribe_boundaries_with_history(node: Node, started_ns: int,
-                                      callback: HistoryAwareCallback) -> Subscription:
-    """Like :func:`subscribe_boundaries`; ``callback(stamp_s, index, historical)`` where
-    ``historical`` says the publisher sent it before ``started_ns`` (wall clock, ns: the node's
-    start), i.e. it comes from the latched history."""
+def source_ns(info: object) -> int | None:
+    """The publisher's send time (wall clock, ns) of a received message's info, if known."""
+    sent = info.get('source_timestamp') if isinstance(info, dict) else getattr(
+        info, 'source_timestamp', None)
+    return int(sent) if sent else None
+
+
+def subscribe_boundaries_with_history(node: Node, callback: HistoryAwareCallback,
+                                      ) -> Subscription:
+    """Like :func:`subscribe_boundaries`; ``callback(stamp_s, index, sent_ns)`` with the
+    publisher's send time (None if unknown), so a node can tell its latched history apart."""
 
     def on_message(msg: Header, info: object) -> None:
-        sent = info.get('source_timestamp') if isinstance(info, dict) else getattr(
-            info, 'source_timestamp', None)
-        historical = bool(sent) and int(sent) < started_ns
-        on_boundary_message(node, msg, lambda stamp, index: callback(stamp, index, historical))
+        sent = source_ns(info)
+        on_boundary_message(node, msg, lambda stamp, index: callback(stamp, index, sent))
 
     return node.create_subscription(Header, BOUNDARY_TOPIC, on_message, boundary_qos())

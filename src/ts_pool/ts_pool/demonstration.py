@@ -190,8 +190,10 @@ class BoundaryCutter(Generic[T]):
         while len(self._bounds) >= 2:
             start, end = self._bounds[0], self._bounds[1]
             if start.index >= 0:
+                # no source yet: its frames may still come (a history after the boundaries)
                 complete = (force or end.complete
-                            or all(t >= end.stamp for t in self._newest.values()))
+                            or (bool(self._newest)
+                                and all(t >= end.stamp for t in self._newest.values())))
                 if not complete:
                     break
                 lo = bisect.bisect_left(self._items, start.stamp, key=lambda e: e[0])
@@ -253,6 +255,7 @@ class Segmenter:
         self._cutter: BoundaryCutter[tuple[dict[str, Observation], str | None]] = (
             BoundaryCutter(reorder_window_s))
         self._salient: str | None = None
+        self._salient_of: dict[int, str] = {}  # set from outside, e.g. for recovered ones
 
     @property
     def current_index(self) -> int | None:
@@ -287,6 +290,14 @@ class Segmenter:
         self._cutter.skip_ended_by(stamp_s)
         return demos
 
+    def set_salient(self, index: int, name: str | None) -> None:
+        """The salient object of demonstration ``index``, known otherwise (a node that joined
+        while it ran gets its frames from a history, long after they were sent)."""
+        if name:
+            self._salient_of[int(index)] = name
+        else:
+            self._salient_of.pop(int(index), None)
+
     def salient(self, name: str) -> None:
         """A ``/attention/salient_object`` value ('' = none)."""
         self._salient = name.strip() or None
@@ -315,8 +326,7 @@ class Segmenter:
         """Close everything, the open demonstration too (end of the stream)."""
         return self._take(self._cutter.finish())
 
-    @staticmethod
-    def _take(segments: list[Segment[tuple[dict[str, Observation], str | None]]],
+    def _take(self, segments: list[Segment[tuple[dict[str, Observation], str | None]]],
               ) -> list[RawDemonstration]:
         demos = []
         for segment in segments:
@@ -330,8 +340,9 @@ class Segmenter:
                 times.append(t)
                 frames.append(dict(observations))
                 salients.append(salient)
-            demos.append(frames_to_demonstration(segment.index, times, frames,
-                                                 _salient_of(salients), segment.start_s))
+            salient = self._salient_of.get(segment.index) or _salient_of(salients)
+            demos.append(frames_to_demonstration(segment.index, times, frames, salient,
+                                                 segment.start_s))
         return demos
 
 

@@ -14,6 +14,7 @@ logged (throttled) and dropped; the node keeps running.
 
 from __future__ import annotations
 
+import bisect
 import time
 
 import rclpy
@@ -25,7 +26,7 @@ from std_msgs.msg import Int32, String
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
 
-from .boundary_subscription import subscribe_boundaries_with_history
+from .boundary_subscription import source_ns, subscribe_boundaries_with_history
 from .conversions import pool_to_messages, tracker_objects
 from .demonstration import RawDemonstration, Segmenter
 from .errors import PoolError
@@ -103,9 +104,12 @@ class PoolNode(Node):
                 lambda msg, topic=topic: self._on_objects(msg, f'{topic} (history)'),
                 HISTORY_1000)
         self.create_subscription(String, '/attention/salient_object', self._on_salient,
-                                 latched(1))
+                                 latched(10))
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
-        subscribe_boundaries_with_history(self, time.time_ns(), self._on_boundary)
+        self._started_ns = time.time_ns()
+        self._salient_history: list[tuple[int, str]] = []  # (send time ns, name)
+        self._recovered_starts: dict[int, int] = {}  # index -> its start boundary's send time
+        subscribe_boundaries_with_history(self, self._on_boundary)
         timer = min(0.25, self._grace / 2)
         if self._finalize_after > 0:
             timer = min(timer, self._finalize_after / 2)
@@ -145,13 +149,30 @@ class PoolNode(Node):
                 f'(last on {topic}): a producer lags more than boundary_grace_s '
                 f'({self._grace} s); replay slower or raise it', throttle_duration_sec=5.0)
 
-    def _on_salient(self, msg: String) -> None:
+    def _on_salient(self, msg: String, info: object) -> None:
         self._segmenter.salient(msg.data)
+        sent = source_ns(info)
+        if sent is not None:
+            bisect.insort(self._salient_history, (sent, msg.data.strip()))
+            del self._salient_history[:-10]
+            self._resolve_recovered_salient()
+
+    def _resolve_recovered_salient(self) -> None:
+        """A demonstration that ran when the pool joined takes the salient object announced
+        latest before its start boundary was sent (both are latched with a short history)."""
+        for index, start_ns in self._recovered_starts.items():
+            k = bisect.bisect_right(self._salient_history, (start_ns, '\uffff'))
+            self._segmenter.set_salient(index, self._salient_history[k - 1][1] if k else None)
 
     def _on_index(self, msg: Int32) -> None:
         self._add(self._segmenter.index(int(msg.data)))
 
-    def _on_boundary(self, stamp: float, index: int, historical: bool) -> None:
+    def _on_boundary(self, stamp: float, index: int, sent_ns: int | None) -> None:
+        historical = sent_ns is not None and sent_ns < self._started_ns
+        self.get_logger().debug(f'boundary {index} at {stamp:.3f} (historical: {historical})')
+        if historical and index >= 0 and sent_ns is not None:
+            self._recovered_starts[index] = sent_ns
+            self._resolve_recovered_salient()
         if historical:
             self._add(self._segmenter.historical_boundary(stamp, index))
         else:

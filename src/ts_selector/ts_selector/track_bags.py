@@ -36,7 +36,8 @@ def write_track_bag(path: str | Path, demonstrations: Sequence[Any], pause_s: fl
         # as the tracker offers it: transient local with a history (late joiners catch up)
         w.add_topic(OBJECTS, 'visualization_msgs/msg/MarkerArray',
                     QosSpec(durability='transient_local', depth=600))
-        w.add_topic(SALIENT, 'std_msgs/msg/String', 'latched')
+        w.add_topic(SALIENT, 'std_msgs/msg/String',
+                    QosSpec(durability='transient_local', depth=10))
         w.add_topic(INDEX, 'std_msgs/msg/Int32', 'latched')
         w.add_topic(BOUNDARY_TOPIC, BOUNDARY_TYPE,
                     QosSpec(durability='transient_local', depth=BOUNDARY_DEPTH))

@@ -109,7 +109,12 @@ class TrackerNode(Node):
                        reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.TRANSIENT_LOCAL,
                        history=HistoryPolicy.KEEP_LAST))
-        self.pub_salient = self.create_publisher(String, '/attention/salient_object', LATCHED)
+        # latched with the last 10 changes: a restarted pool can tell which object was salient
+        # when a demonstration it recovers started (docs/topics.md)
+        self.pub_salient = self.create_publisher(
+            String, '/attention/salient_object',
+            QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.pub_saliency = self.create_publisher(DiagnosticArray, '/attention/saliency',
                                                   RELIABLE_10)
         self._salient: str | None = None
