@@ -36,6 +36,7 @@ OUTPUT_TOPICS = (
     '/task_space_selector/scores', '/task_space_selector/selection',
     '/task_space_selector/blending', '/human_model/costs', '/reproduction/task_path',
     '/reproduction/joint_trajectory', '/attention/salient_object', '/tracker/objects',
+    '/demonstration/boundary',
 )
 
 
@@ -52,12 +53,13 @@ class RunRecord:
     task_path: Any = None
     joint_trajectory: Any = None
     salient: list[str] = field(default_factory=list)
+    boundaries: list[tuple[float, int]] = field(default_factory=list)
     counts: dict[str, int] = field(default_factory=dict)
 
 
 def read_run(bag_path: Path) -> RunRecord:
     """Collect the results bag's messages (streamed; only the last latched state is kept)."""
-    from ts_pool.conversions import trajectory_index
+    from ts_pool.conversions import boundary_from_message, trajectory_index
     from ts_rosbag import open_bag
 
     run = RunRecord()
@@ -83,7 +85,36 @@ def read_run(bag_path: Path) -> RunRecord:
                 run.joint_trajectory = msg
             elif topic == '/attention/salient_object' and msg.data:
                 run.salient.append(msg.data)
+            elif topic == '/demonstration/boundary':
+                run.boundaries.append(boundary_from_message(msg))
     return run
+
+
+def cost_traces(run: RunRecord, demonstrations: list[int]) -> dict[int, Any]:
+    """The arm cost traces of the recorded ``/human_model/costs``, cut by the recorded
+    boundaries as the selector node cuts them; all of ``demonstrations`` or none (the node
+    leaves the kinetic criterion out unless every demonstration has a trace)."""
+    from ts_human_model.conversions import costs_to_trace, diagnostics_to_costs
+    from ts_pool.demonstration import BoundaryCutter
+
+    if not run.costs or not run.boundaries:
+        return {}
+    cutter: BoundaryCutter = BoundaryCutter()
+    for stamp, index in run.boundaries:
+        cutter.boundary(stamp, index)
+    for _, msg in run.costs:
+        t, costs = diagnostics_to_costs(msg)
+        cutter.add(t, costs, 'costs')
+    traces = {}
+    for segment in cutter.finish():
+        samples: list = []
+        for t, _source, costs in segment.items:
+            if not samples or t > samples[-1][0]:
+                samples.append((t, costs))
+        traces[segment.index] = costs_to_trace(samples)
+    if not all(k in traces for k in demonstrations):
+        return {}
+    return {k: traces[k] for k in demonstrations}
 
 
 class Report:
@@ -319,11 +350,14 @@ def build_report(results: Path, bag: Path, wall_start: float | None, problems: l
 
     def offline_check() -> None:
         from ts_pool.conversions import messages_to_pool
+        from ts_selector.offline import default_criteria
         from ts_selector.selection import select
 
         assert run is not None
         pool = messages_to_pool(run.trajectories, run.description)
-        result = select(pool)
+        # the kinetic criterion too when the run had a human model, as the live selector
+        traces = cost_traces(run, [d.index for d in pool.demonstrations])
+        result = select(pool, default_criteria(traces))
         state['pool'], state['result'] = pool, result
         report.lines += ['## Selection', '',
                          f'{len(pool.demonstrations)} demonstrations, {len(pool.task_spaces)} task '
