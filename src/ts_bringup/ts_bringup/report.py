@@ -107,11 +107,7 @@ def cost_traces(run: RunRecord, demonstrations: list[int]) -> dict[int, Any]:
         cutter.add(t, costs, 'costs')
     traces = {}
     for segment in cutter.finish():
-        samples: list = []
-        for t, _source, costs in segment.items:
-            if not samples or t > samples[-1][0]:
-                samples.append((t, costs))
-        traces[segment.index] = costs_to_trace(samples)
+        traces[segment.index] = costs_to_trace([(t, c) for t, _source, c in segment.items])
     if not all(k in traces for k in demonstrations):
         return {}
     return {k: traces[k] for k in demonstrations}

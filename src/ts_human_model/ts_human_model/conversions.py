@@ -126,11 +126,17 @@ def diagnostics_to_costs(msg: DiagnosticArray) -> tuple[float, dict[str, ArmCost
 
 def costs_to_trace(samples: Sequence[tuple[float, Mapping[str, ArmCosts]]]) -> ArmCostTrace:
     """The :class:`ArmCostTrace` of one demonstration from its /human_model/costs samples
-    (``diagnostics_to_costs`` results in arrival order), built by the same
+    (``diagnostics_to_costs`` results in stamp order; a sample not newer than the one before
+    is dropped), built by the same
     ``trace_from_sequence`` as the offline path; raises HumanModelError if empty or an arm is
     missing."""
     if not samples:
         raise HumanModelError('no /human_model/costs sample in the demonstration')
+    kept = [samples[0]]
+    for sample in samples[1:]:  # one sample per stamp: a sample may come on two readers
+        if sample[0] > kept[-1][0]:
+            kept.append(sample)
+    samples = kept
     for t, costs in samples:
         missing = [side for side in SIDES if side not in costs]
         if missing:

@@ -33,7 +33,11 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Int32
 from visualization_msgs.msg import MarkerArray
 
-from ts_pool.boundary_subscription import on_boundary_message, subscribe_boundaries
+from ts_pool.boundary_subscription import (
+    on_boundary_message,
+    source_ns,
+    subscribe_boundaries,
+)
 from ts_tracker.conversions import observations_to_markers
 
 from .conversions import costs_to_diagnostics, joint_state, markers_to_frame
@@ -114,7 +118,7 @@ class HumanModelNode(Node):
             if taken is None:
                 return later
             msg, info = taken
-            sent = _source_ns(info)
+            sent = source_ns(info)
             if before_ns is not None and sent is not None and sent >= before_ns:
                 later.append(msg)
             else:
@@ -140,7 +144,7 @@ class HumanModelNode(Node):
         self._take_boundaries()
         if self._stamped:
             return  # the stamped boundaries decide
-        later = self._drain_markers(_source_ns(info))
+        later = self._drain_markers(source_ns(info))
         self.on_index(msg)
         for frame in later:
             self.on_markers(frame)
@@ -177,13 +181,6 @@ class HumanModelNode(Node):
                                                         data=self._hand_data)
             self.hands_pub.publish(observations_to_markers(
                 t, {name: (positions[name][0], orientations[name][0]) for name in positions}))
-
-
-def _source_ns(info: object) -> int | None:
-    """The publisher's send time stamp (ns) of a taken message's info, None if absent."""
-    value = info.get('source_timestamp') if isinstance(info, dict) else getattr(
-        info, 'source_timestamp', None)
-    return int(value) if value else None
 
 
 def main(args: list[str] | None = None) -> None:

@@ -162,10 +162,7 @@ class SelectorNode(Node):
                     f'demonstration {index}: no cost trace: its first cost sample is {late:.2f} '
                     's after its start boundary (recorded from its middle on)')
                 continue
-            samples: list = []
-            for t, _source, costs in segment.items:
-                if not samples or t > samples[-1][0]:
-                    samples.append((t, costs))
+            samples = [(t, costs) for t, _source, costs in segment.items]
             try:
                 self._traces[index] = costs_to_trace(samples)
             except HumanModelError as err:
