@@ -1,11 +1,11 @@
 """Replay bags/leapfrog at 2x and 5x through tracker -> pool -> selector.
 
-Each rate must give the selection of the recorded rate (= ``ts_select bags/leapfrog``) or, beyond
-the documented limit (docs/robustness.md: about 2x on 2 shared cores), a "falls behind" warning
-of the tracker (images skipped, or its output lagging the images by more than half an image
-period); images are never dropped silently. Scores are not
-exact above 1x (the pool cuts demonstrations by arrival order, and the tracker's latency grows
-with the rate). ``bench/bench_replay_rates.py`` measures the whole rate range.
+Each rate must give the selection of the recorded rate (= ``ts_select bags/leapfrog``) from all 4
+demonstrations or, beyond the documented limit (docs/robustness.md: about 2x on 2 shared cores),
+a "falls behind" warning of the tracker (images skipped, or its output lagging the images by more
+than half an image period); images are never dropped silently, and a demonstration the pool
+rejects for the gap the skipped images left is named with its reason. Scores are not
+exact above 1x (the tracker's latency grows with the rate, and it skips images when behind). ``bench/bench_replay_rates.py`` measures the whole rate range.
 """
 
 from __future__ import annotations
@@ -78,9 +78,9 @@ def _replay(ros_graph, rate: str) -> tuple[int, list[str] | None]:
                                '--wait-for-subscribers', INPUTS[0])
         spin(60.0, until=lambda: not play.alive())
         assert ros_graph.wait_exit('play', timeout=5) == 0, play.log()
-        selector = ros_graph.processes['selector']
-        spin(20.0, until=lambda: 'from 4 demonstrations' in selector.log())
-        spin(3.0)  # the pool closes the last demonstration; the selector runs once more
+        pool = ros_graph.processes['pool']
+        spin(20.0, until=lambda: 'demonstration 3 closed' in pool.log())
+        spin(3.0)  # the pool publishes; the selector runs once more
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
@@ -98,7 +98,15 @@ def test_replay_faster_gives_the_same_selection_or_warns(ros_graph, offline_sele
     lags = re.findall(r'output lags its images by ([\d.]+) s', log)
     print(f'{rate}x: {tracked}/{PAIRS} pairs tracked, skipped warnings {skipped}, lag warnings '
           f'{lags}, selection {selection}')
-    assert 'from 4 demonstrations' in ros_graph.processes['selector'].log()
+    pool_log = ros_graph.processes['pool'].log()
+    assert set(re.findall(r'demonstration (\d+) closed', pool_log)) == {'0', '1', '2', '3'}
+    used = re.findall(r'from (\d+) demonstrations', ros_graph.processes['selector'].log())
+    if not used or int(used[-1]) < 4:
+        # beyond the limit only: the tracker skipped images (and said so), and the pool names
+        # the gap that made it reject a demonstration
+        reasons = re.findall(r'demonstration \d+ rejected: (.*)', pool_log)
+        assert skipped and reasons, pool_log
+        assert all('unseen for' in reason for reason in reasons), reasons
     if tracked < PAIRS:  # no silent drops: the tracker names the images it skipped
         assert skipped and 'falls behind the image rate' in log, log
     if selection != offline_selection:  # beyond the limit: only with a warning

@@ -7,6 +7,6 @@ pool:
     role_spaces: true
     finalize_after_s: 0.0
     boundary_grace_s: 1.0
-    reorder_window_s: 2.0
+    reorder_window_s: 30.0
     state_dir: ''
     object_topics: ['/tracker/objects', '/human_model/hands']

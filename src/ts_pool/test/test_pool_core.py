@@ -137,6 +137,21 @@ def test_segmenter_hands_out_a_demonstration_once_every_source_passed_its_end() 
     assert forced.index == 1 and forced.times.tolist() == [3.1]
 
 
+def test_boundaries_discovered_after_seconds_of_frames_still_claim_them() -> None:
+    # a pool that matches the boundary publisher late gets its latched boundaries after frames
+    # stamped seconds later than its start boundary
+    seg = Segmenter()
+    obs = {'red': (np.zeros(3), UP)}
+    stamps = np.round(np.arange(0.0, 8.0, 1 / 30), 6)
+    for t in stamps:
+        assert seg.observe(float(t), obs, 'tracker') == []
+    assert seg.boundary(0.0, -1) == []  # the latched boundaries come one by one
+    assert seg.boundary(1.3, 0) == []
+    [demo] = seg.boundary(4.6, -1)
+    expected = stamps[(stamps >= 1.3) & (stamps < 4.6)]
+    assert demo.times.tolist() == pytest.approx(expected.tolist())
+
+
 def test_segmenter_prefers_stamped_boundaries_over_the_unstamped_index() -> None:
     seg = Segmenter()
     obs = {'red': (np.zeros(3), UP)}

@@ -55,6 +55,12 @@ class RawDemonstration:
 
 
 T = TypeVar('T')
+# Stamp time a frame between demonstrations is kept for a start boundary that may still claim
+# it. Boundaries can come seconds of stamp time after the frames they cut: a pool that discovers
+# the boundary publisher late gets its latched boundaries 1.3 s wall after the first frames on a
+# loaded machine, 6.5 s of stamp time at 5x replay (a clean-clone CI run lost demonstration 0
+# that way with a 2 s window). Memory is the only cost: 30 s of 30 Hz frames from 2 sources.
+REORDER_WINDOW_S = 30.0
 
 
 @dataclass
@@ -88,7 +94,7 @@ class BoundaryCutter(Generic[T]):
     late and counted in :attr:`late`.
     """
 
-    def __init__(self, reorder_window_s: float = 2.0) -> None:
+    def __init__(self, reorder_window_s: float = REORDER_WINDOW_S) -> None:
         self._window = float(reorder_window_s)
         self._bounds: list[_Boundary] = []
         self._items: list[tuple[float, str, T]] = []
@@ -251,7 +257,7 @@ class Segmenter:
     the one current in most frames of the demonstration (ties: the first).
     """
 
-    def __init__(self, reorder_window_s: float = 2.0) -> None:
+    def __init__(self, reorder_window_s: float = REORDER_WINDOW_S) -> None:
         self._cutter: BoundaryCutter[tuple[dict[str, Observation], str | None]] = (
             BoundaryCutter(reorder_window_s))
         self._salient: str | None = None

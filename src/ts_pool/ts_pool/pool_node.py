@@ -28,7 +28,7 @@ from visualization_msgs.msg import MarkerArray
 
 from .boundary_subscription import source_ns, subscribe_boundaries_with_history
 from .conversions import pool_to_messages, tracker_objects
-from .demonstration import RawDemonstration, Segmenter
+from .demonstration import REORDER_WINDOW_S, RawDemonstration, Segmenter
 from .errors import PoolError
 from .pool import PoolConfig, build_pool
 from .resampling import ResampleConfig
@@ -72,8 +72,9 @@ class PoolNode(Node):
             'close a demonstration this long (wall time) after its end boundary even if an object '
             'topic has not passed the end yet (s)'))
         reorder = float(param(
-            'reorder_window_s', 2.0,
-            'frames between demonstrations kept this long (stamp time) for a late boundary (s)'))
+            'reorder_window_s', REORDER_WINDOW_S,
+            'frames between demonstrations kept this long (stamp time) for a late boundary, '
+            'e.g. the latched boundaries of a publisher discovered late (s)'))
         state_dir = str(param('state_dir', '',
                               'restart state folder: closed demonstrations are stored there and '
                               'reloaded at start (empty: memory only)'))
