@@ -4,8 +4,9 @@ Each rate must give the selection of the recorded rate (= ``ts_select bags/leapf
 demonstrations or, beyond the documented limit (docs/robustness.md: about 2x on 2 shared cores),
 a "falls behind" warning of the tracker (images skipped, or its output lagging the images by more
 than half an image period); images are never dropped silently, and a demonstration the pool
-rejects for the gap the skipped images left is named with its reason. Scores are not
-exact above 1x (the tracker's latency grows with the rate, and it skips images when behind). ``bench/bench_replay_rates.py`` measures the whole rate range.
+rejects for the gap the skipped images left is named with its reason. Scores are not exact
+above 1x (the tracker's latency grows with the rate, and it skips images when behind).
+``bench/bench_replay_rates.py`` measures the whole rate range.
 """
 
 from __future__ import annotations
