@@ -112,16 +112,22 @@ def timing_10x200x7(repeats: int = 5) -> None:
     dims = [pool.dimension_names[c] for c in cols]
     specs = [TaskSpaceSpec.parse(n) for n in names]
     t = np.linspace(0.0, float(res.times[-1]), 200)
-    times, cpu = [], []
+    # alternating, in the same run: the product defaults, and without the refinement EM at
+    # gmm.DEFAULT_MODEL_REG_COVAR (what it costs)
+    runs: dict[str, tuple[list[float], list[float]]] = {'product': ([], []),
+                                                         'no refinement': ([], [])}
     for _ in range(repeats):
-        w0, c0 = time.perf_counter(), time.process_time()
-        mv = learn_movement(LearningInput(t, Y, dims, specs))  # product default n_init
-        times.append(time.perf_counter() - w0)
-        cpu.append(time.process_time() - c0)
-    print(f'== GMM + BIC (fast, learn_movement defaults) + GMR, {Y.shape[0]} demos x '
-          f'{Y.shape[1]} samples x {Y.shape[2]} dims: wall median {np.median(times):.3f} s, '
-          f'min {np.min(times):.3f} s; CPU median {np.median(cpu):.3f} s '
-          f'(K={mv.order.n_components}, {repeats} repeats, load {os.getloadavg()[0]:.2f})')
+        for label, kwargs in (('product', {}), ('no refinement', {'model_reg_covar': 0.0})):
+            w0, c0 = time.perf_counter(), time.process_time()
+            mv = learn_movement(LearningInput(t, Y, dims, specs), **kwargs)
+            runs[label][0].append(time.perf_counter() - w0)
+            runs[label][1].append(time.process_time() - c0)
+    for label, (times, cpu) in runs.items():
+        print(f'== GMM + BIC (fast, learn_movement defaults) + GMR, {Y.shape[0]} demos x '
+              f'{Y.shape[1]} samples x {Y.shape[2]} dims, {label}: wall median '
+              f'{np.median(times):.3f} s, min {np.min(times):.3f} s; CPU median '
+              f'{np.median(cpu):.3f} s (K={mv.order.n_components}, {repeats} repeats, load '
+              f'{os.getloadavg()[0]:.2f})')
 
 
 def main() -> None:

@@ -6,14 +6,17 @@ time normalised to [0, 1], positions in mm. K from our fast BIC heuristic (--n-i
 both models then fitted with that K. RMSE = sqrt(mean over demonstrations and time of
 |mean_t - demo_t|^2).
 
-- ours: scikit-learn EM with k-means init, full covariances, reg_covar 1e-6 on standardised
-  data, the most likely of the k-means seeds 0..n_init-1 (default 5): the model learning uses
-  (``fit_gmm(X, K, n_init=5)``). No look at the RMSE.
+- ours: the model learning reproduces (``learn_movement``): scikit-learn EM with k-means init,
+  full covariances, reg_covar 1e-6 on standardised data, the most likely of the k-means seeds
+  0..n_init-1 (default 5), then EM continued from it with the covariance floor
+  ``DEFAULT_MODEL_REG_COVAR`` (``refine_gmm(X, fit_gmm(X, K, n_init=5))``). No look at the RMSE.
 - gmr: ``GMM.from_samples`` (k-means++ init, 100 EM iterations), seed 0, as the package is
   used by default. No look at the RMSE.
-- restart statistics (--restarts R, default 10): the RMSE of R single EM runs of each
-  implementation (our seeds 0..R-1, gmr seeds 0..R-1), mean and standard deviation: what each
-  implementation gives on average, and how much one run differs from another.
+- restart statistics (--restarts R, default 10): the RMSE of R single runs of each
+  implementation (our seeds 0..R-1, each refined as above; gmr seeds 0..R-1), mean and standard
+  deviation: what each implementation gives on average (the expected RMSE, the comparison that
+  does not depend on one lucky draw), and how much one run differs from another; and the
+  paired count: in how many of the 30 x R (shape, seed) pairs ours <= gmr.
 - likelihood of R: each implementation's most likely run among its R (gmr's likelihood computed
   from its fitted parameters), the same rule for both.
 
@@ -30,7 +33,13 @@ import sys
 import numpy as np
 from scipy.special import logsumexp
 
-from ts_reproduction.gmm import fit_gmm, gmr, select_order_fast, time_indexed_data
+from ts_reproduction.gmm import (
+    fit_gmm,
+    gmr,
+    refine_gmm,
+    select_order_fast,
+    time_indexed_data,
+)
 
 
 def shapes() -> list[str]:
@@ -80,10 +89,10 @@ def main() -> None:
         Y = np.stack([d.pos[:, idx].T for d in data.demos])  # (7, T, 2) mm
         X = time_indexed_data(t, Y)
         K = select_order_fast(X, n_init=args.n_init).n_components
-        ours = rmse(Y, gmr(fit_gmm(X, K, n_init=args.n_init), t)[0])
+        ours = rmse(Y, gmr(refine_gmm(X, fit_gmm(X, K, n_init=args.n_init)), t)[0])
         runs_ours, runs_gmr = [], []
         for seed in range(max(args.restarts, 1)):
-            m = fit_gmm(X, K, seed=seed)
+            m = refine_gmm(X, fit_gmm(X, K, seed=seed))
             runs_ours.append((rmse(Y, gmr(m, t)[0]), m.log_likelihood))
             ref = GMM(n_components=K, random_state=seed)
             ref.from_samples(X, n_iter=100, init_params='kmeans++')
@@ -93,7 +102,8 @@ def main() -> None:
         rows.append(dict(name=name, K=K, ours=ours, gmr=e_g[0, 0],
                          mo=e_o[:, 0].mean(), so=e_o[:, 0].std(), mg=e_g[:, 0].mean(),
                          sg=e_g[:, 0].std(), lo=e_o[np.argmax(e_o[:, 1]), 0],
-                         lg=e_g[np.argmax(e_g[:, 1]), 0]))
+                         lg=e_g[np.argmax(e_g[:, 1]), 0],
+                         paired=int(np.sum(e_o[:, 0] <= e_g[:, 0] + 1e-9))))
         if not args.markdown:
             r = rows[-1]
             print(f"{name:18s} K={K:2d}  ours {r['ours']:8.3f}  gmr {r['gmr']:8.3f}  | "
@@ -127,6 +137,14 @@ def main() -> None:
           f"{mean('mg'):.3f} mm); most likely of {R}, ours <= gmr: {count('lo', 'lg')}/{n} "
           f"({mean('lo'):.3f} vs {mean('lg'):.3f} mm); run-to-run sd, mean over shapes: ours "
           f"{mean('so'):.3f}, gmr {mean('sg'):.3f} mm")
+    print(f"== paired (same seed), ours <= gmr: {sum(r['paired'] for r in rows)}/{n * R} runs")
+    # expected RMSE of each implementation: the difference of the 10-run means against its
+    # standard error decides better / indistinguishable / worse
+    z = [(r['mo'] - r['mg']) / max(np.sqrt((r['so'] ** 2 + r['sg'] ** 2) / R), 1e-12)
+         for r in rows]
+    print(f"== mean of {R} runs: ours better by > 2 standard errors on "
+          f"{sum(v < -2 for v in z)}/{n}, indistinguishable on {sum(abs(v) <= 2 for v in z)}, "
+          f"worse by > 2 standard errors on {sum(v > 2 for v in z)}")
     sys.stdout.flush()
 
 

@@ -10,6 +10,7 @@ from ts_reproduction.gmm import (
     fit_gmm,
     gmr,
     n_parameters,
+    refine_gmm,
     select_order_exhaustive,
     select_order_fast,
     time_indexed_data,
@@ -142,3 +143,26 @@ def test_gmr_input_shape_checked() -> None:
     model = fit_gmm(rng.normal(size=(50, 3)), 2)
     with pytest.raises(InputError, match='in_dims'):
         gmr(model, np.zeros((5, 2)), in_dims=(0,))
+
+
+def test_refinement_floors_every_covariance_and_continues_the_chosen_fit() -> None:
+    rng = np.random.default_rng(5)
+    t = np.linspace(0, 1, 120)
+    Y = np.stack([np.column_stack([np.sin(4 * t), 1e3 * t ** 2])  # metres next to millimetres
+                  + rng.normal(0, [0.01, 5.0], (120, 2)) for _ in range(6)])
+    X = time_indexed_data(t, Y)
+    chosen = fit_gmm(X, 6, reg_covar=1e-6)
+    refined = refine_gmm(X, chosen, reg_covar=1e-3)
+    assert refined.n_components == 6
+    scale = X.std(axis=0)
+    floor = [np.linalg.eigvalsh(c / np.outer(scale, scale)).min() for c in refined.covariances]
+    assert min(floor) >= 1e-3 * (1 - 1e-9)  # on the standardised scale, whatever the units
+    assert min(np.linalg.eigvalsh(c / np.outer(scale, scale)).min()
+               for c in chosen.covariances) < 1e-3  # the floor is binding here
+    # a continuation of the chosen fit, component by component, not a new fit
+    moved = np.abs(refined.means - chosen.means) / scale
+    assert moved.max() < 0.25  # a fresh fit orders and places its components anew
+    mean, _ = gmr(refined, t)
+    assert np.max(np.abs(mean - Y.mean(0)) / Y.std(axis=(0, 1))) < 0.1
+    with pytest.raises(InputError, match='columns'):
+        refine_gmm(X[:, :2], refined)

@@ -22,6 +22,13 @@ from threadpoolctl import threadpool_limits
 from ts_reproduction.errors import InputError, InsufficientDataError, SingularCovarianceError
 
 DEFAULT_REG_COVAR = 1e-6
+# Covariance floor of the model that is reproduced, on the standardised columns (about 3 % of
+# each column's spread): the model order is chosen on the nearly unregularised fits that BIC is
+# defined on, then EM is continued from the chosen fit with this floor. It smooths the GMR mean
+# (LASA: every shape's 10-run mean RMSE at or below gmr's, docs/reproduction.md) without moving
+# the BIC minimum, which the floor itself would (K = 9-15 instead of 15 on LASA).
+DEFAULT_MODEL_REG_COVAR = 1e-3
+DEFAULT_REFINE_ITER = 100
 DEFAULT_K_MAX = 15
 DEFAULT_N_INIT = 1
 # Fast heuristic (select_order_fast), tuned on bench/bench_bic.py (docs/reproduction.md)
@@ -162,6 +169,37 @@ def fit_gmm(data: NDArray[np.float64], n_components: int, reg_covar: float = DEF
     Z = (X - offset) / scale
     with _one_thread():
         return _unscale(_best_fit(Z, n_components, reg_covar, seed, n_init), offset, scale, Z)
+
+
+def refine_gmm(data: NDArray[np.float64], model: GaussianMixtureModel,
+               reg_covar: float = DEFAULT_MODEL_REG_COVAR,
+               max_iter: int = DEFAULT_REFINE_ITER) -> GaussianMixtureModel:
+    """Continue EM from ``model`` with the covariance floor ``reg_covar`` (standardised scale,
+    as in :func:`fit_gmm`); same number of components. Converges in 3-8 iterations on LASA."""
+    X = _check_data(data)
+    if X.shape[1] != model.n_dims:
+        raise InputError(f'data have {X.shape[1]} columns, the model {model.n_dims}')
+    if max_iter < 1:
+        raise InputError(f'max_iter must be >= 1, got {max_iter}')
+    offset, scale = _scaling(X)
+    Z = (X - offset) / scale
+    covariances = (model.covariances / np.outer(scale, scale)[None, :, :]
+                   + reg_covar * np.eye(X.shape[1])[None, :, :])
+    with _one_thread(), warnings.catch_warnings():
+        warnings.simplefilter('ignore', ConvergenceWarning)
+        try:
+            precisions = np.linalg.inv(covariances)
+            gm = GaussianMixture(n_components=model.n_components, covariance_type='full',
+                                 reg_covar=reg_covar,
+                                 weights_init=model.weights / model.weights.sum(),
+                                 means_init=(model.means - offset) / scale,
+                                 precisions_init=precisions, max_iter=max_iter)
+            gm.fit(Z)
+        except (ValueError, np.linalg.LinAlgError) as err:
+            raise SingularCovarianceError(
+                f'EM refinement with K={model.n_components} produced a singular covariance '
+                f'({err}); increase reg_covar (now {reg_covar:g})') from err
+        return _unscale(gm, offset, scale, Z)
 
 
 def _k_range(n_samples: int, k_max: int) -> int:

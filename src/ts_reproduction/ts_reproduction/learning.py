@@ -16,10 +16,13 @@ from numpy.typing import NDArray
 from ts_reproduction.errors import InputError, NoSelectionError
 from ts_reproduction.gmm import (
     DEFAULT_K_MAX,
+    DEFAULT_MODEL_REG_COVAR,
     DEFAULT_REG_COVAR,
     GaussianMixtureModel,
     ModelOrderResult,
+    fit_gmm,
     gmr,
+    refine_gmm,
     select_order_exhaustive,
     select_order_fast,
     time_indexed_data,
@@ -124,19 +127,25 @@ def variance_blending(std: NDArray[np.float64], w_max: float = 1.0,
 def learn_movement(inp: LearningInput, k_max: int = DEFAULT_K_MAX,
                    reg_covar: float = DEFAULT_REG_COVAR, seed: int = 0,
                    exhaustive: bool = False, n_components: int | None = None,
-                   n_init: int = 1) -> LearnedMovement:
-    """Fit the time-indexed GMM (BIC order unless ``n_components``) and regress over time."""
+                   n_init: int = 1,
+                   model_reg_covar: float = DEFAULT_MODEL_REG_COVAR) -> LearnedMovement:
+    """Fit the time-indexed GMM (BIC order unless ``n_components``) and regress over time.
+
+    The order is chosen on fits with ``reg_covar``; the reproduced model continues EM from the
+    chosen fit with the larger floor ``model_reg_covar`` (``gmm.DEFAULT_MODEL_REG_COVAR``);
+    ``order.model`` keeps the fit the order was chosen on.
+    """
     inp.validate()
     X = time_indexed_data(inp.times, inp.aligned)
     if n_components is not None:
-        from ts_reproduction.gmm import fit_gmm
-
-        model = fit_gmm(X, n_components, reg_covar, seed, n_init)
-        order = ModelOrderResult(n_components, {n_components: model.bic}, 0.0, model)
+        chosen = fit_gmm(X, n_components, reg_covar, seed, n_init)
+        order = ModelOrderResult(n_components, {n_components: chosen.bic}, 0.0, chosen)
     else:
         search = select_order_exhaustive if exhaustive else select_order_fast
         order = search(X, k_max=k_max, reg_covar=reg_covar, seed=seed, n_init=n_init)
-        model = order.model
+    model = order.model
+    if model_reg_covar > reg_covar:
+        model = refine_gmm(X, model, model_reg_covar)
     mean, cov = gmr(model, np.asarray(inp.times, dtype=float))
     if inp.blending is not None:
         blending = np.asarray(inp.blending, dtype=float)
