@@ -5,7 +5,8 @@ tracker:
     segmentation: {downscale: 2, morphology_kernel: 3, roi_margin_px: 4, max_candidates: 3,
       edge_ramp: 0.0, hue_ramp: 0.0, border_margin_px: 1, fill_holes: true}
     stereo: {epipolar_tolerance_px: 3.0, epipolar_fraction: 0.25, min_depth_m: 0.25,
-      max_depth_m: 4.0, max_area_ratio: 2.0, axis_line_px: 0.05, axis_end_px: 0.15}
+      max_depth_m: 4.0, max_area_ratio: 2.0, axis_line_px: 0.05, axis_end_px: 0.15,
+      axis_elevation_std_deg: 8.0}
     saliency: {window_s: 0.6, time_constant_s: 0.2, detrend: true, position_weight: 10000.0,
       orientation_weight: 10.0, min_saliency: 0.5, hysteresis_margin: 0.7, hold_time_constant_s: 3.0,
       lost_timeout_s: 2.0, min_samples: 4, max_speed_mps: 1.5,
@@ -33,6 +34,7 @@ tracker:
       rgba: [0.9, 0.1, 0.1, 1.0]
       shape: none
       size_m: [0.0, 0.0, 0.0]
+      profile: [1.0, 0.0, 1.0, 1.0]
     green:
       hsv_ranges: [45, 100, 50, 80, 255, 255]
       min_area_px: 40.0
@@ -41,6 +43,7 @@ tracker:
       rgba: [0.1, 0.8, 0.2, 1.0]
       shape: none
       size_m: [0.0, 0.0, 0.0]
+      profile: [1.0, 0.0, 1.0, 1.0]
     blue:
       hsv_ranges: [100, 120, 50, 128, 255, 255]
       min_area_px: 40.0
@@ -49,6 +52,7 @@ tracker:
       rgba: [0.1, 0.3, 0.9, 1.0]
       shape: none
       size_m: [0.0, 0.0, 0.0]
+      profile: [1.0, 0.0, 1.0, 1.0]
     yellow:
       hsv_ranges: [20, 120, 80, 35, 255, 255]
       min_area_px: 40.0
@@ -57,6 +61,7 @@ tracker:
       rgba: [0.95, 0.85, 0.1, 1.0]
       shape: none
       size_m: [0.0, 0.0, 0.0]
+      profile: [1.0, 0.0, 1.0, 1.0]
     image_transport: auto
     pan_joint: head_pan
     tilt_joint: head_tilt

@@ -41,6 +41,8 @@ _DESCRIPTIONS = {
     'stereo.max_area_ratio': 'largest left/right blob area ratio',
     'stereo.axis_line_px': 'assumed error of an image axis line across it at the blob ends (px)',
     'stereo.axis_end_px': 'assumed error of the blob (moment) ends along the axis (px)',
+    'stereo.axis_elevation_std_deg': 'assumed error of an axis tilt towards the camera (deg); a '
+                                     'bottle prior averages its centroid offsets over it',
     'saliency.window_s': 'sliding window of the saliency variances (s)',
     'saliency.time_constant_s': 'recency weighting time constant inside the window (s)',
     'saliency.detrend': 'variances about the straight-line fit (shaking counts, transport less)',
@@ -84,8 +86,12 @@ _OBJECT_DESCRIPTIONS = {
     'max_area_px': 'largest blob area (full-resolution pixels)',
     'min_elongation': 'ratio of principal standard deviations above which the axis is measured',
     'rgba': 'marker colour [r, g, b, a] in 0..1',
-    'shape': 'shape prior of the centre: none, box or cylinder (standing along world z)',
-    'size_m': 'extent [x, y, z] (m) of the shape prior (a cylinder: [diameter, diameter, height])',
+    'shape': 'shape prior of the centre: none, box or cylinder (standing along world z), or '
+             'bottle (a surface of revolution in any pose, see profile)',
+    'size_m': 'extent [x, y, z] (m) of the shape prior (a cylinder or bottle: [diameter, '
+              'diameter, height])',
+    'profile': 'bottle prior: (radius / half diameter, height / height) pairs from the bottom '
+               '(height 0) up to the top (height 1)',
 }
 
 
@@ -133,6 +139,7 @@ def object_parameters(objects: tuple[ObjectColour, ...] = DEFAULT_OBJECTS) -> di
         params[f'{o.name}.rgba'] = [float(v) for v in o.rgba]
         params[f'{o.name}.shape'] = o.shape
         params[f'{o.name}.size_m'] = [float(v) for v in o.size_m]
+        params[f'{o.name}.profile'] = [float(v) for v in o.profile]
     return params
 
 
@@ -184,6 +191,8 @@ def objects_from_parameters(flat: Mapping[str, Any]) -> tuple[ObjectColour, ...]
             str(flat.get(f'{name}.shape', defaults.get(f'{name}.shape', 'none'))),
             _size(flat.get(f'{name}.size_m', defaults.get(f'{name}.size_m', [0.0, 0.0, 0.0])),
                   name),
+            tuple(float(v) for v in flat.get(f'{name}.profile', defaults.get(
+                f'{name}.profile', [1.0, 0.0, 1.0, 1.0]))),
         ))
     if not objects:
         raise ConfigError('the objects parameter lists no object')

@@ -19,6 +19,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from ts_tracker.bottle_prior import BottleModel
 from ts_tracker.errors import ConfigError, ImageError
 from ts_tracker.shape_prior import ShapeModel
 
@@ -30,7 +31,10 @@ class ObjectColour:
     """A tracked object: its name, HSV ranges, blob size limits (full-resolution pixels), the
     elongation (ratio of principal standard deviations) above which its axis is measured, and an
     optional shape prior: ``shape`` ``box`` or ``cylinder`` (``none`` = no prior) of extent
-    ``size_m`` (x, y, z metres, z along the object's vertical axis) standing upright in world."""
+    ``size_m`` (x, y, z metres, z along the object's vertical axis) standing upright in world,
+    or ``bottle``: a surface of revolution of diameter ``size_m[0]`` and height ``size_m[2]``
+    in any pose whose ``profile`` is flat (radius fraction, height fraction) pairs from the
+    bottom up (:mod:`ts_tracker.bottle_prior`)."""
 
     name: str
     hsv_ranges: tuple[HsvRange, ...]
@@ -40,13 +44,18 @@ class ObjectColour:
     rgba: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
     shape: str = 'none'
     size_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    profile: tuple[float, ...] = (1.0, 0.0, 1.0, 1.0)
 
     def __post_init__(self) -> None:
         if not self.name:
             raise ConfigError('an object colour needs a name')
         if self.shape != 'none':
             try:
-                ShapeModel(self.shape, tuple(self.size_m))
+                if self.shape == 'bottle':
+                    BottleModel(float(self.size_m[0]), float(self.size_m[2]),
+                                tuple(self.profile))
+                else:
+                    ShapeModel(self.shape, tuple(self.size_m))
             except ConfigError as err:
                 raise ConfigError(f'object {self.name!r}: {err}') from err
         if not self.hsv_ranges:

@@ -40,7 +40,7 @@ class ShapeModel:
 
     def __post_init__(self) -> None:
         if self.shape not in SHAPES[1:]:
-            raise ConfigError(f'shape must be one of {SHAPES}, got {self.shape!r}')
+            raise ConfigError(f'shape must be one of {(*SHAPES, "bottle")}, got {self.shape!r}')
         if len(self.size) != 3 or not all(math.isfinite(s) and s > 0.0 for s in self.size):
             raise ConfigError(f'a {self.shape} needs 3 positive sizes (m), got {self.size}')
 

@@ -17,6 +17,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from ts_tracker.bottle_prior import BottlePrior
 from ts_tracker.camera_model import PinholeCamera, StereoRig
 from ts_tracker.errors import ConfigError
 from ts_tracker.segmentation import Blob
@@ -39,6 +40,7 @@ class StereoConfig:
     max_area_ratio: float = 2.0
     axis_line_px: float = 0.05
     axis_end_px: float = 0.15
+    axis_elevation_std_deg: float = 8.0
 
     def __post_init__(self) -> None:
         if self.epipolar_tolerance_px <= 0.0 or not (0.0 < self.min_depth_m < self.max_depth_m):
@@ -48,6 +50,9 @@ class StereoConfig:
         if not (self.axis_line_px > 0.0 and self.axis_end_px > 0.0):
             raise ConfigError(f'axis_line_px and axis_end_px must be > 0, got '
                               f'{self.axis_line_px}, {self.axis_end_px}')
+        if not self.axis_elevation_std_deg >= 0.0:
+            raise ConfigError(f'axis_elevation_std_deg must be >= 0, got '
+                              f'{self.axis_elevation_std_deg}')
 
 
 @dataclass(frozen=True)
@@ -140,12 +145,14 @@ class StereoMatcher:
 
     def match(
         self, left: list[RectifiedBlob], right: list[RectifiedBlob], min_elongation: float,
-        prior: ShapePrior | None = None, up: Array | None = None,
+        prior: ShapePrior | BottlePrior | None = None, up: Array | None = None,
     ) -> StereoMeasurement | None:
         """The most consistent left/right pair of one object's blobs, triangulated, or None.
 
         With a shape ``prior`` (and ``up``, world z in the left rectified frame) the centre is
         the prior's correction of the centroid triangulation (see :mod:`ts_tracker.shape_prior`).
+        A bottle prior corrects it with the measured axis (:mod:`ts_tracker.bottle_prior`); when
+        the bottle is not elongated in both views the plain triangulation stands.
         """
         if not left or not right:
             return None
@@ -173,13 +180,29 @@ class StereoMatcher:
         # the reference point of an object is its silhouette centroid (for a bottle that is
         # below the middle of its height; ts_sim's ground truth uses the same point)
         rl, rr = left[i], right[j]
-        if prior is not None and up is not None:
+        if isinstance(prior, ShapePrior) and up is not None:
             position = prior.correct(rl.centroid, rr.centroid, rl.covariance, rr.covariance, up,
                                      areas=(rl.blob.area, rr.blob.area))
         else:
             position = self.rig.points_from_rectified(rl.centroid, rr.centroid)[0]
         axis = self._axis(rl, rr, position) if elongated else None
+        if isinstance(prior, BottlePrior) and axis is not None:
+            upwards = self._towards_top(rl, rr, axis, position, prior.model.reference_fraction)
+            position = prior.correct(rl.centroid, rr.centroid, upwards, position)
         return StereoMeasurement(position, axis, dv, disparity)
+
+    def _towards_top(self, rl: RectifiedBlob, rr: RectifiedBlob, axis: Array, centre: Array,
+                     reference_fraction: float) -> Array:
+        """``axis`` or ``-axis``, whichever points from the bottle's bottom to its top: the
+        silhouette reaches further from its centroid towards the end that is farther from the
+        reference point (the neck when the reference point lies below the middle)."""
+        # extents of the silhouettes along each blob's own axis, summed over both views
+        reach = sum(r.blob.extent[0] + r.blob.extent[1] for r in (rl, rr))
+        if reference_fraction > 0.5:
+            reach = -reach
+        tip = self.rig.left.project_rectified((centre + 0.05 * axis)[None])[0]
+        along = float((tip - rl.centroid) @ rl.direction)
+        return axis if along * reach >= 0.0 else -axis
 
     def _axis(self, rl: RectifiedBlob, rr: RectifiedBlob, centre: Array) -> Array | None:
         """3D principal axis (unit, left rectified frame) of a matched pair near ``centre``.

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ts_tracker.bottle_prior import BottleModel, BottlePrior
 from ts_tracker.camera_model import StereoRig
 from ts_tracker.errors import ConfigError, ImageError
 from ts_tracker.geometry import axis_to_quaternion
@@ -56,7 +57,7 @@ class TrackerConfig:
 
 def objects_from_mapping(spec: Mapping[str, Any]) -> tuple[ObjectColour, ...]:
     """Object colours from a mapping ``{name: {hsv_ranges: [[h,s,v,h,s,v], ...], min_area_px,
-    max_area_px, min_elongation, rgba, shape, size_m}}`` (as in config/tracker.yaml)."""
+    max_area_px, min_elongation, rgba, shape, size_m, profile}}`` (as in config/tracker.yaml)."""
     objects = []
     for name, entry in spec.items():
         if not isinstance(entry, Mapping) or 'hsv_ranges' not in entry:
@@ -76,6 +77,8 @@ def objects_from_mapping(spec: Mapping[str, Any]) -> tuple[ObjectColour, ...]:
             kwargs['shape'] = str(entry['shape'])
         if 'size_m' in entry:
             kwargs['size_m'] = tuple(float(v) for v in entry['size_m'])
+        if 'profile' in entry:
+            kwargs['profile'] = tuple(float(v) for v in entry['profile'])
         objects.append(ObjectColour(str(name), tuple(ranges), **kwargs))
     return tuple(objects)
 
@@ -91,6 +94,7 @@ def objects_to_mapping(objects: Sequence[ObjectColour]) -> dict[str, dict[str, A
             'rgba': list(o.rgba),
             'shape': o.shape,
             'size_m': list(o.size_m),
+            'profile': list(o.profile),
         }
         for o in objects
     }
@@ -128,8 +132,14 @@ class StereoTracker:
         self.rig = rig
         self._segmenter = ViewSegmenter(self.config.objects, self.config.segmentation)
         self._matcher = StereoMatcher(rig, self.config.stereo)
-        self._priors = {o.name: ShapePrior(ShapeModel(o.shape, tuple(o.size_m)), rig)
-                        for o in self.config.objects if o.shape != 'none'}
+        self._priors: dict[str, ShapePrior | BottlePrior] = {}
+        for o in self.config.objects:
+            if o.shape == 'bottle':
+                model = BottleModel(o.size_m[0], o.size_m[2], tuple(o.profile))
+                self._priors[o.name] = BottlePrior(
+                    model, rig, self.config.stereo.axis_elevation_std_deg)
+            elif o.shape != 'none':
+                self._priors[o.name] = ShapePrior(ShapeModel(o.shape, tuple(o.size_m)), rig)
         self._last_axis: dict[str, Array] = {}
         # left rectified -> left optical frame
         self._R_optical_rect = rig.left.R.T

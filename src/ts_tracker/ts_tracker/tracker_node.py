@@ -71,7 +71,7 @@ class TrackerNode(Node):
         flat['objects'] = list(names)
         for obj in names:
             for key in ('hsv_ranges', 'min_area_px', 'max_area_px', 'min_elongation', 'rgba',
-                        'shape', 'size_m'):
+                        'shape', 'size_m', 'profile'):
                 full = f'{obj}.{key}'
                 default = defaults.get(full)
                 descriptor = ParameterDescriptor(description=describe(full))
@@ -79,7 +79,8 @@ class TrackerNode(Node):
                     default = {'hsv_ranges': [0, 0, 0, 0, 0, 0], 'min_area_px': 40.0,
                                'max_area_px': 80000.0, 'min_elongation': 2.0,
                                'rgba': [0.5, 0.5, 0.5, 1.0], 'shape': 'none',
-                               'size_m': [0.0, 0.0, 0.0]}[key]
+                               'size_m': [0.0, 0.0, 0.0],
+                               'profile': [1.0, 0.0, 1.0, 1.0]}[key]
                 flat[full] = self.declare_parameter(full, default, descriptor).value
         self.config = pipeline_config_from_parameters(flat)
         self.pipeline = TrackingPipeline(self.config)
