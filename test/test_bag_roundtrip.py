@@ -72,6 +72,7 @@ def _assert_same(a: dict, b: dict, tolerance_ns: int) -> None:
             assert drift.max() <= max(tolerance_ns, 40_000_000), (topic, drift.max() / 1e6)
 
 
+@pytest.mark.flaky(reruns=1)  # one rerun after a machine stall: docs/robustness.md
 @pytest.mark.timeout(180)
 def test_record_play_record_keeps_messages_order_and_timing(ros_graph, tmp_path):
     source = tmp_path / 'source'

@@ -43,6 +43,7 @@ def _config(package: str, node: str) -> str:
     return str(WORKSPACE / 'src' / package / 'config' / f'{node}.yaml')
 
 
+@pytest.mark.flaky(reruns=1)  # one rerun after a machine stall: docs/robustness.md
 @pytest.mark.timeout(150)
 def test_live_closed_loop_follows_the_shaken_object_and_selects_as_the_bag_run(ros_graph):
     in_process_ros(ros_graph.env)

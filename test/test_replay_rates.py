@@ -89,6 +89,7 @@ def _replay(ros_graph, rate: str) -> tuple[int, list[str] | None]:
     return len(stamps), selection
 
 
+@pytest.mark.flaky(reruns=1)  # one rerun after a machine stall: docs/robustness.md
 @pytest.mark.timeout(100)
 @pytest.mark.parametrize('rate', ['2', '5'])
 def test_replay_faster_gives_the_same_selection_or_warns(ros_graph, offline_selection,

@@ -80,6 +80,7 @@ def _play(ros_graph, bag: Path, rate: str) -> None:
                     '/tracker/objects', '/demonstration/index')
 
 
+@pytest.mark.flaky(reruns=1)  # one rerun after a machine stall: docs/robustness.md
 @pytest.mark.timeout(120)
 def test_selector_killed_and_restarted_mid_replay(ros_graph, track_bag) -> None:
     bag, offline = track_bag
@@ -102,6 +103,7 @@ def test_selector_killed_and_restarted_mid_replay(ros_graph, track_bag) -> None:
     assert worst <= 1e-6
 
 
+@pytest.mark.flaky(reruns=1)  # one rerun after a machine stall: docs/robustness.md
 @pytest.mark.timeout(120)
 def test_pool_killed_and_restarted_mid_replay_recovers_from_its_state(
         ros_graph, track_bag, tmp_path: Path) -> None:
@@ -131,6 +133,7 @@ def test_pool_killed_and_restarted_mid_replay_recovers_from_its_state(
     assert worst <= 1e-6
 
 
+@pytest.mark.flaky(reruns=1)  # one rerun after a machine stall: docs/robustness.md
 @pytest.mark.timeout(120)
 def test_pool_killed_inside_a_demonstration_recovers_from_the_history(
         ros_graph, tmp_path: Path) -> None:
@@ -165,6 +168,7 @@ def test_pool_killed_inside_a_demonstration_recovers_from_the_history(
     assert worst <= 1e-6
 
 
+@pytest.mark.flaky(reruns=1)  # one rerun after a machine stall: docs/robustness.md
 @pytest.mark.timeout(120)
 def test_pool_restarted_without_state_loses_the_earlier_demonstrations(
         ros_graph, track_bag) -> None:

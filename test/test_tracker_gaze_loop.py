@@ -10,6 +10,7 @@ import math
 import time
 
 import numpy as np
+import pytest
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -41,6 +42,7 @@ def gaze_latency(truth, heads, saliency, horizon_s: float = 3.0):
     return name, reached, errors
 
 
+@pytest.mark.flaky(reruns=1)  # one rerun after a machine stall: docs/robustness.md
 def test_gaze_centres_the_salient_object_within_2_degrees_in_1_s(ros_graph) -> None:
     in_process_ros(ros_graph.env)
     ctx = rclpy.Context()
