@@ -7,7 +7,9 @@
    renderer (room clutter, shading, noise) and passed through JPEG quality 80 as in the bundled
    bags; one core (OpenCV single-threaded). Also the JPEG decode time of the pair. Then the
    same with shape priors for the two boxes and the cylinder (``<object>.shape``) and the soft
-   segmentation edge (``segmentation.edge_ramp: 15``), as in ``config/objects/*.yaml``.
+   segmentation edge (``segmentation.edge_ramp: 15``), as in ``config/objects/*.yaml``; then
+   also with the bottle prior for the bottle (``shape: bottle`` and the profile of
+   ``config/objects/pour.yaml``).
 2. ``--node BAG``: replays BAG with ``bag_play --rate RATE`` into a running ``tracker`` node
    (private ROS domain, loopback) and counts the ``/tracker/objects`` messages against the
    stereo pairs played (a 15 Hz bag at rate 2.0 is a 30 Hz stream).
@@ -32,6 +34,9 @@ from ts_tracker.camera_model import StereoRig
 from ts_tracker.head_kinematics import DEFAULT_GEOMETRY, camera_poses, look_at
 from ts_tracker.segmentation import SegmentationConfig
 from ts_tracker.tracker import DEFAULT_OBJECTS, StereoTracker, TrackerConfig
+
+# the bundled bottle's profile (config/objects/pour.yaml)
+BOTTLE_PROFILE = (1.0, 0.0, 1.0, 0.62, 0.75, 0.72, 0.36, 0.8, 0.36, 1.0)
 
 
 def render_four_objects(seed: int = 3) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
@@ -63,18 +68,22 @@ def render_four_objects(seed: int = 3) -> tuple[np.ndarray, np.ndarray, dict[str
     return views[0], views[1], {'pan': pan, 'tilt': tilt, **truth}
 
 
-def _with_shape_priors() -> TrackerConfig:
-    """The default objects with the shape priors of the benchmark scene (the bottle has none)."""
+def _with_shape_priors(bottle: bool = False) -> TrackerConfig:
+    """The default objects with the shape priors of the benchmark scene (the bottle's only with
+    ``bottle``)."""
     priors = {'red': ('box', (0.06, 0.06, 0.07)), 'green': ('cylinder', (0.065, 0.065, 0.07)),
               'yellow': ('box', (0.06, 0.06, 0.06))}
-    objects = tuple(replace(o, shape=priors[o.name][0], size_m=priors[o.name][1])
+    if bottle:
+        priors['blue'] = ('bottle', (0.065, 0.065, 0.2))
+    objects = tuple(replace(o, shape=priors[o.name][0], size_m=priors[o.name][1],
+                            profile=BOTTLE_PROFILE if o.name == 'blue' else o.profile)
                     if o.name in priors else o for o in DEFAULT_OBJECTS)
     # as in config/objects/*.yaml: soft segmentation edges with the priors
     return TrackerConfig(objects=objects,
                          segmentation=SegmentationConfig(edge_ramp=15.0, hue_ramp=20.0))
 
 
-def bench_core(pairs: int, shape_priors: bool = False) -> None:
+def bench_core(pairs: int, shape_priors: bool = False, bottle: bool = False) -> None:
     cv2.setNumThreads(1)
     jpeg_left, jpeg_right, info = render_four_objects()
     decode = []
@@ -83,7 +92,8 @@ def bench_core(pairs: int, shape_priors: bool = False) -> None:
         left = cv2.imdecode(jpeg_left, cv2.IMREAD_COLOR)
         right = cv2.imdecode(jpeg_right, cv2.IMREAD_COLOR)
         decode.append(time.perf_counter() - t)
-    tracker = StereoTracker(StereoRig.default(), _with_shape_priors() if shape_priors else None)
+    tracker = StereoTracker(StereoRig.default(),
+                            _with_shape_priors(bottle) if shape_priors else None)
     times, cpu = [], []
     for _ in range(pairs):
         t, c = time.perf_counter(), time.thread_time()
@@ -93,6 +103,8 @@ def bench_core(pairs: int, shape_priors: bool = False) -> None:
     times_ms, cpu_ms = 1e3 * np.array(times), 1e3 * np.array(cpu)
     load = os.getloadavg()[0]
     label = ' with shape priors (2 boxes, 1 cylinder), edge_ramp 15' if shape_priors else ''
+    if bottle:
+        label += ' and the bottle prior'
     print(f'core{label}: {pairs} stereo pairs 640x480, 4 objects, 1 thread (load average '
           f'{load:.1f} on {os.cpu_count()} cores): wall median {np.median(times_ms):.2f} ms, p95 '
           f'{np.percentile(times_ms, 95):.2f} ms ({1e3 / np.median(times_ms):.0f} pairs/s); '
@@ -156,6 +168,7 @@ def main() -> int:
     args = parser.parse_args()
     bench_core(args.pairs)
     bench_core(args.pairs, shape_priors=True)
+    bench_core(args.pairs, shape_priors=True, bottle=True)
     if args.node:
         bench_node(args.node, args.rate)
     return 0

@@ -8,7 +8,10 @@ camera). ``--renders``: isolated bottles tipped 60-88 deg about world x rendered
 (``plain``: uniform room, no sensor noise, no JPEG; ``noise``: cluttered room and sensor noise;
 ``jpeg``: also JPEG quality 80, as in the bags).
 
-Per frame, in the left rectified frame, against the ground truth:
+With a BAG it first prints what the tracker itself reaches (``track_bag`` with PARAMS, and the
+same with ``green.shape: none``, i.e. without the bottle prior): the bottle's position RMSE and
+axis error per tilt bin, frames counted as by ``ts_track --evaluate`` (0.8-1.5 m, fully in both
+images, not occluded). Then, per frame, in the left rectified frame, against the ground truth:
 
 - the tracker's axis (two cues, ``StereoMatcher``) and the plane cue alone (intersection of the
   two back-projected image axis lines), and the angle between the two planes;
@@ -78,6 +81,49 @@ def bag_frames(bag: Path, params: Path | None) -> Iterator[Frame]:
         if frame is not None and 'green' in frame:
             p, q = frame['green']
             yield left, right, pan, tilt, p, quaternion_to_axis(q)
+
+
+def tracker_bins(bag: Path, flat: dict, label: str) -> None:
+    """Position RMSE and axis error of the tracked bottle per tilt bin (as ts_track counts)."""
+    from ts_tracker.evaluation import _visibility
+    from ts_tracker.geometry import axis_angle_deg
+    from ts_tracker.offline import track_bag
+
+    config = pipeline_config_from_parameters(flat)
+    result = track_bag(bag, config, keep_outputs=True)
+    truth = {round(t, 6): o for t, o in result.ground_truth}
+    scales = result.ground_truth_scales
+    radii = {n: 0.5 * float(np.linalg.norm(s)) for n, s in scales.items()}
+    rows = []
+    for out in result.outputs:
+        frame = truth.get(round(out.frame.stamp, 6))
+        pose = out.frame.objects.get('green')
+        if frame is None or pose is None or 'green' not in frame:
+            continue
+        poses = camera_poses(out.pan, out.tilt, config.tracker.geometry)
+        inside, occluded, depth = _visibility(result.rig, poses, frame,
+                                              {n: radii.get(n, 0.05) for n in frame}, scales)
+        if not inside['green'] or occluded['green'] or not 0.8 <= depth['green'] <= 1.5:
+            continue
+        p, q = frame['green']
+        axis = quaternion_to_axis(q)
+        tilt = math.degrees(math.acos(min(1.0, abs(float(axis[2])))))
+        error = axis_angle_deg(pose.axis, axis) if pose.axis_measured else math.nan
+        sight = p - poses['camera_left'][:3, 3]
+        along = float((pose.position - p) @ sight) / float(np.linalg.norm(sight))
+        rows.append((tilt, float(np.linalg.norm(pose.position - p)), error, along))
+    table = np.array(rows)
+    print(f'tracker, {label}:')
+    for lo, hi in ((0.0, 60.0), (60.0, 90.1), (0.0, 90.1)):
+        sel = table[(table[:, 0] >= lo) & (table[:, 0] < hi)]
+        if not len(sel):
+            continue
+        axes = sel[np.isfinite(sel[:, 2]), 2]
+        print(f'  tilt {lo:.0f}-{hi:.0f} deg: {len(sel)} frames, RMSE '
+              f'{1e3 * math.sqrt(float(np.mean(sel[:, 1] ** 2))):.2f} mm (along the line of '
+              f'sight {1e3 * sel[:, 3].mean():+.1f} +- {1e3 * sel[:, 3].std():.1f} mm), axis error '
+              f'med / p95 / max {np.median(axes):.2f} / {np.percentile(axes, 95):.2f} / '
+              f'{axes.max():.2f} deg')
 
 
 def render_frames(mode: str, poses: int, seed: int = 3) -> Iterator[Frame]:
@@ -371,6 +417,9 @@ def main() -> int:
     params = args.params or Path('src/ts_tracker/config/objects/pour.yaml')
     config = pipeline_config_from_parameters(load_parameters(params)).tracker
     if args.bag is not None:
+        flat = load_parameters(params)
+        tracker_bins(args.bag, flat, f'{params}')
+        tracker_bins(args.bag, {**flat, 'green.shape': 'none'}, 'the same without the bottle prior')
         rig = _bag_rig(args.bag)
         scenario = yaml.safe_load((args.bag / 'scenario.yaml').read_text())
         size = scenario['objects']['green']['size']

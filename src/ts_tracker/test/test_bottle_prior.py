@@ -9,7 +9,7 @@ import cv2
 import numpy as np
 import pytest
 
-from ts_tracker.bottle_prior import MAX_ELEVATION, BottleModel, BottlePrior
+from ts_tracker.bottle_prior import _RIM_POINTS, MAX_ELEVATION, BottleModel, BottlePrior
 from ts_tracker.camera_model import StereoRig
 from ts_tracker.config import pipeline_config_from_parameters
 from ts_tracker.errors import ConfigError
@@ -55,12 +55,13 @@ def test_bottle_parameters_reach_the_tracker() -> None:
 
 def _rasterised_offsets(prior: BottlePrior, centre: np.ndarray, axis: np.ndarray,
                         supersample: int = 16) -> np.ndarray:
-    """Centroid offsets of the union of the frusta's hulls filled into a mask."""
+    """Centroid offsets of the union of the frusta's hulls (rims as polygons of the prior's
+    point count) filled into a mask."""
     rig, model = prior.rig, prior.model
     e1 = np.cross(axis, [1.0, 0.0, 0.0])
     e1 /= np.linalg.norm(e1)
     e2 = np.cross(axis, e1)
-    t = np.linspace(0.0, 2.0 * math.pi, 32, endpoint=False)
+    t = np.linspace(0.0, 2.0 * math.pi, _RIM_POINTS, endpoint=False)
     ring = np.outer(np.cos(t), e1) + np.outer(np.sin(t), e2)
     rings = model.rings
     out = []

@@ -16,8 +16,9 @@ the axis, and where the axis is nearly perpendicular to the line of sight (tippe
 baseline) it changes by about a pixel of disparity within a few degrees of the axis' elevation
 (which end cap faces the cameras), where the measured axis is least certain. The offset is
 therefore averaged over the elevation (tilt towards the camera) with a Gaussian of
-``elevation_std_deg`` (seven-point Gauss-Hermite), then subtracted from the observed centroids
-and the pair triangulated again (once more at the corrected centre changes it by < 0.1 mm).
+``elevation_std_deg`` (Gauss-Hermite quadrature, five nodes), then subtracted from the observed
+centroids and the pair triangulated again (once more at the corrected centre changes it by
+< 0.1 mm).
 No ROS, numpy and OpenCV only.
 """
 
@@ -35,14 +36,15 @@ from ts_tracker.errors import ConfigError
 
 Array = NDArray[np.float64]
 
-_RIM_POINTS = 32
+_RIM_POINTS = 24
 # the frusta's hulls overlap only in their shared rims while the axis is at least this far
 # from the line of sight (50 deg: predicted centroids within 0.06 px of the filled union;
 # 30-40 deg: up to 0.5 px), so the prior corrects no centre seen closer to end-on
 MAX_ELEVATION = math.radians(40.0)
-# seven-point Gauss-Hermite rule for a standard normal variable (the offsets change steeply
-# within a few degrees of elevation, three points average them too coarsely)
-_NODES, _WEIGHTS = np.polynomial.hermite_e.hermegauss(7)
+# the inner five nodes of the seven-point Gauss-Hermite rule for a standard normal variable (the
+# outer two, at +-3.75 std, weigh 0.0005 each); three points average the offsets too coarsely,
+# they change steeply within a few degrees of elevation
+_NODES, _WEIGHTS = (a[1:-1] for a in np.polynomial.hermite_e.hermegauss(7))
 _WEIGHTS = _WEIGHTS / _WEIGHTS.sum()
 
 
@@ -118,9 +120,9 @@ class BottlePrior:
         fx, fy, cx, cy = left.fx, left.fy, left.cx, left.cy
         axes = np.asarray(axes, float)
         ref = np.where(np.abs(axes[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
-        e1 = np.cross(axes, ref)
+        e1 = _cross(axes, ref)
         e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
-        e2 = np.cross(axes, e1)
+        e2 = _cross(axes, e1)
         ring = (self._cos[None, :, None] * e1[:, None] + self._sin[None, :, None] * e2[:, None])
         # (K, n rings, P points, 3)
         points = (centre + self._heights[None, :, None, None] * axes[:, None, None]
@@ -193,8 +195,15 @@ def _shoelace(polygons: Array) -> Array:
     """Area and first moments (m00, m10, m01) (..., 3) of simple polygons (..., P, 2), whatever
     their orientation (shoelace / Green's theorem)."""
     x, y = polygons[..., 0], polygons[..., 1]
-    xn, yn = np.roll(x, -1, axis=-1), np.roll(y, -1, axis=-1)
+    xn = np.concatenate([x[..., 1:], x[..., :1]], axis=-1)
+    yn = np.concatenate([y[..., 1:], y[..., :1]], axis=-1)
     cross = x * yn - xn * y
     out = np.stack([cross.sum(-1) / 2.0, ((x + xn) * cross).sum(-1) / 6.0,
                     ((y + yn) * cross).sum(-1) / 6.0], axis=-1)
     return out * np.where(out[..., :1] < 0.0, -1.0, 1.0)
+
+
+def _cross(a: Array, b: Array) -> Array:
+    """Row-wise cross products (K, 3) (numpy's cross is slow on small arrays)."""
+    return np.stack([a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1], a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+                     a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]], axis=1)
