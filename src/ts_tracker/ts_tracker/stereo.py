@@ -196,8 +196,13 @@ class StereoMatcher:
         """``axis`` or ``-axis``, whichever points from the bottle's bottom to its top: the
         silhouette reaches further from its centroid towards the end that is farther from the
         reference point (the neck when the reference point lies below the middle)."""
-        # extents of the silhouettes along each blob's own axis, summed over both views
-        reach = sum(r.blob.extent[0] + r.blob.extent[1] for r in (rl, rr))
+        # how much further each silhouette reaches along +direction than along -direction,
+        # both views counted along the left view's direction (a nearly horizontal blob's
+        # canonical axis may point either way in the two views)
+        reach_right = rr.blob.extent[0] + rr.blob.extent[1]
+        if float(rr.direction @ rl.direction) < 0.0:
+            reach_right = -reach_right
+        reach = rl.blob.extent[0] + rl.blob.extent[1] + reach_right
         if reference_fraction > 0.5:
             reach = -reach
         tip = self.rig.left.project_rectified((centre + 0.05 * axis)[None])[0]
