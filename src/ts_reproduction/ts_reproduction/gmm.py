@@ -28,7 +28,7 @@ DEFAULT_REG_COVAR = 1e-6
 # (LASA: every shape's 10-run mean RMSE at or below gmr's, docs/reproduction.md) without moving
 # the BIC minimum, which the floor itself would (K = 9-15 instead of 15 on LASA).
 DEFAULT_MODEL_REG_COVAR = 1e-3
-DEFAULT_REFINE_ITER = 100
+DEFAULT_REFINE_ITER = 10  # LASA converges in 3-8; the 10 x 200 x 7 case would take 19
 DEFAULT_K_MAX = 15
 DEFAULT_N_INIT = 1
 # Fast heuristic (select_order_fast), tuned on bench/bench_bic.py (docs/reproduction.md)
@@ -175,7 +175,7 @@ def refine_gmm(data: NDArray[np.float64], model: GaussianMixtureModel,
                reg_covar: float = DEFAULT_MODEL_REG_COVAR,
                max_iter: int = DEFAULT_REFINE_ITER) -> GaussianMixtureModel:
     """Continue EM from ``model`` with the covariance floor ``reg_covar`` (standardised scale,
-    as in :func:`fit_gmm`); same number of components. Converges in 3-8 iterations on LASA."""
+    as in :func:`fit_gmm`); same number of components."""
     X = _check_data(data)
     if X.shape[1] != model.n_dims:
         raise InputError(f'data have {X.shape[1]} columns, the model {model.n_dims}')
