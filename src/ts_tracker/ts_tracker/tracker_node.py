@@ -213,8 +213,9 @@ class TrackerNode(Node):
             self.warn('lag', f'output lags its images by {lag:.3f} s of stamp time '
                              f'({1000 * (now - arrival):.0f} ms wall at {self._stamp_rate:.1f}x), '
                              f'more than half an image period ({period / 2:.3f} s): the tracker '
-                             'falls behind, /tracker/objects arrive after /demonstration/index '
-                             'changes they belong before; replay slower')
+                             'falls behind; a consumer that cuts by the unstamped '
+                             '/demonstration/index (no /demonstration/boundary) gets these '
+                             'frames after index changes they belong before; replay slower')
 
     def publish(self, outputs: list[PipelineOutput]) -> None:
         for err in self.pipeline.take_errors():
