@@ -6,7 +6,15 @@ import cv2
 import numpy as np
 import pytest
 
-from ts_sim.render import COLOURS_BGR, Renderer, SceneObject, default_room, object_faces
+from ts_sim.render import (
+    COLOURS_BGR,
+    Renderer,
+    SceneObject,
+    default_room,
+    fill_convex,
+    object_faces,
+)
+from ts_sim.silhouette import bottle_profile, coverage
 from ts_tracker.camera_model import StereoRig, invert_transform, transform_points
 from ts_tracker.head_kinematics import camera_poses, look_at
 
@@ -127,3 +135,80 @@ def test_silhouette_edges_are_antialiased_so_the_centroid_moves_sub_pixel() -> N
     print(residuals)
     assert residuals[4] < 0.03
     assert residuals[4] < 0.5 * residuals[1]
+
+
+def test_fill_convex_samples_cell_centres_exactly() -> None:
+    """A cell is filled iff its centre lies in the polygon (cv2.fillConvexPoly also fills the
+    cells its outline touches: 11 columns for a 10 wide rectangle, half a cell all round)."""
+    rect = np.array([[10.3, 10.2], [20.3, 10.2], [20.3, 30.2], [10.3, 30.2]])
+    mask = fill_convex(rect, (40, 40))
+    assert mask.sum(axis=0).nonzero()[0].tolist() == list(range(11, 21))
+    assert mask.sum(axis=1).nonzero()[0].tolist() == list(range(11, 31))
+    assert not fill_convex(np.array([[5.0, 10.0], [30.0, 12.0], [30.0, 12.0], [5.0, 10.0]]),
+                           (40, 40)).any()  # a face seen edge-on covers nothing
+    rng = np.random.default_rng(0)
+    errors = []
+    for _ in range(200):
+        centre, radius = rng.uniform(15.0, 25.0, 2), rng.uniform(4.0, 10.0)
+        angles = rng.uniform(0.0, 6.28) + np.array([0.0, 2.1, 4.2]) + rng.uniform(-0.3, 0.3, 3)
+        pts = centre + radius * np.column_stack([np.cos(angles), np.sin(angles)])
+        x, y = pts[:, 0], pts[:, 1]
+        area = 0.5 * abs(float(x @ np.roll(y, 1) - y @ np.roll(x, 1)))
+        perimeter = float(np.linalg.norm(pts - np.roll(pts, 1, axis=0), axis=1).sum())
+        errors.append((float(fill_convex(pts, (40, 40)).sum()) - area) / perimeter)
+    assert abs(float(np.mean(errors))) < 0.05  # cv2.fillConvexPoly: +0.50 cell per unit edge
+
+
+def _coverage(renderer: Renderer, obj: SceneObject, pose: np.ndarray) -> np.ndarray:
+    """The renderer's own object pass over a black and a white image: 1 - (white - black)."""
+    T = invert_transform(pose)
+    R_cw, t_cw = T[:3, :3], T[:3, 3]
+    h, w = renderer.camera.height, renderer.camera.width
+    images = [np.zeros((h, w, 3), np.float32), np.ones((h, w, 3), np.float32)]
+    for image in images:
+        for group in renderer._object_groups([obj], R_cw, t_cw):
+            renderer._draw_group(image, group, [obj], R_cw, t_cw, {}, {})
+    return 1.0 - (images[1] - images[0])[..., 1].astype(float)
+
+
+def _silhouette_measures(cover: np.ndarray, box: tuple[int, int, int, int], centre: np.ndarray,
+                         axis: np.ndarray, cut: float) -> list[float]:
+    """Centroid (u, v) of a coverage crop and its two area ends along ``axis`` from ``centre``:
+    cut + (coverage beyond the cut) / (band width just inside it)."""
+    v, u = np.mgrid[box[1]:box[3], box[0]:box[2]]
+    uv = np.stack([u, v], axis=-1).astype(float)
+    along = (uv - centre) @ axis
+    out = [float((cover[..., None] * uv).sum((0, 1))[k] / cover.sum()) for k in (0, 1)]
+    for sign in (1.0, -1.0):
+        band = cover[(sign * along > cut - 3.0) & (sign * along <= cut)].sum() / 3.0
+        out.append(cut + float(cover[sign * along > cut].sum()) / band)
+    return out
+
+
+def test_tipped_bottle_silhouette_matches_the_exact_surface_in_both_views() -> None:
+    """Bottle tipped 80 deg with its axis towards the baseline, 1.0 m away: the rendered
+    coverage against the exact coverage of the smooth surface of revolution (ray casting 12 x 12
+    rays per pixel through each camera's K and D): centroid and both ends along the image axis
+    within 0.04 px in each view (before the exact fill the ends were 0.10-0.13 px too long)."""
+    size = (0.065, 0.065, 0.2)
+    profile = bottle_profile(0.065, 0.2)
+    c, s = np.cos(np.radians(80.0)), np.sin(np.radians(80.0))
+    rotation = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+    position = np.array([0.04, 0.08, 0.9])
+    obj = SceneObject('green', tuple(object_faces('bottle', size)), COLOURS_BGR['green'],
+                      rotation, position)
+    poses = camera_poses(*look_at(position))
+    ends_world = position + np.outer([profile[0, 1], profile[-1, 1]], rotation[:, 2])
+    for side, camera in (('left', RIG.left), ('right', RIG.right)):
+        pose = poses[f'camera_{side}']
+        rendered = _coverage(Renderer(camera, [], noise_sigma=0.0, blur_sigma=0.0), obj, pose)
+        vs, us = np.nonzero(rendered > 0.0)
+        box = (int(us.min()) - 2, int(vs.min()) - 2, int(us.max()) + 3, int(vs.max()) + 3)
+        reference = coverage(camera, pose, rotation, position, profile, box, sub=12)
+        rendered = rendered[box[1]:box[3], box[0]:box[2]]
+        pb, pt = camera.project_raw(transform_points(invert_transform(pose), ends_world))
+        axis = (pt - pb) / np.linalg.norm(pt - pb)
+        centre, half = 0.5 * (pb + pt), 0.5 * float(np.linalg.norm(pt - pb))
+        errors = np.subtract(_silhouette_measures(rendered, box, centre, axis, half - 4.0),
+                             _silhouette_measures(reference, box, centre, axis, half - 4.0))
+        assert np.all(np.abs(errors) < 0.04), (side, errors)

@@ -182,6 +182,38 @@ def object_faces(shape: str, size: tuple[float, float, float]) -> list[Face]:
     raise RenderError(f'unknown shape {shape!r} (box, cylinder, basket, bottle)')
 
 
+def fill_convex(points: Array, shape: tuple[int, int]) -> NDArray[np.bool_]:
+    """Grid cells (rows, cols) whose CENTRES (integer coordinates x = col, y = row) lie inside
+    the convex polygon ``points`` (k, 2), as a mask of ``shape``: exact point sampling, so the
+    mean of s x s such samples is the pixel's coverage (up to the sampling pattern).
+
+    cv2.fillConvexPoly is not: it also fills every cell its outline touches, about half a cell
+    outside each edge (a whole cell for a face seen edge-on), which made each object 0.5
+    subpixel too fat all round (ends 0.1 px too long at 4 x 4 subpixels, area +1 %).
+    """
+    rows, cols = shape
+    p = np.asarray(points, dtype=float)
+    q = np.roll(p, -1, axis=0)
+    area2 = float(np.sum(p[:, 0] * q[:, 1] - q[:, 0] * p[:, 1]))
+    if rows <= 0 or cols <= 0 or abs(area2) < 1e-12:
+        return np.zeros((max(rows, 0), max(cols, 0)), bool)
+    # Inside: sign * cross(q - p, X - p) >= 0 for every edge, i.e. A x + B(y) >= 0 per edge.
+    sign = 1.0 if area2 > 0.0 else -1.0
+    e = q - p
+    y = np.arange(rows, dtype=float)[:, None]
+    A = -sign * e[:, 1]
+    B = sign * (e[:, 0] * (y - p[:, 1]) + e[:, 1] * p[:, 0])  # (rows, edges)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        bound = -B / A
+    lower = np.where(A > 0.0, bound, -np.inf).max(axis=1)
+    upper = np.where(A < 0.0, bound, np.inf).min(axis=1)
+    empty = ((A == 0.0) & (B < 0.0)).any(axis=1)
+    x = np.arange(cols, dtype=float)
+    mask = (x >= lower[:, None]) & (x <= upper[:, None])
+    mask[empty] = False
+    return mask
+
+
 # ----------------------------------------------------------------------------- background
 @dataclass(frozen=True)
 class TexturedPlane:
@@ -479,10 +511,7 @@ class Renderer:
             a0, b0, a1, b1 = max(a0, 0), max(b0, 0), min(a1, ws), min(b1, hs)
             if a0 >= a1 or b0 >= b1:
                 continue
-            mask = np.zeros((b1 - b0, a1 - a0), np.uint8)
-            pts = np.round((sub - [a0, b0]) * 16.0).astype(np.int32)
-            cv2.fillConvexPoly(mask, pts, 1, lineType=cv2.LINE_8, shift=4)
-            inside = mask.astype(bool)
+            inside = fill_convex(sub - [a0, b0], (b1 - b0, a1 - a0))
             if not inside.any():
                 continue
             silhouette[b0:b1, a0:a1] |= inside
