@@ -135,6 +135,7 @@ def render_frames(mode: str, poses: int, seed: int = 3) -> Iterator[Frame]:
         TexturedPlane,
         default_room,
         object_faces,
+        render_stereo_pair,
     )
     from ts_tracker.head_kinematics import DEFAULT_GEOMETRY, look_at
 
@@ -145,8 +146,8 @@ def render_frames(mode: str, poses: int, seed: int = 3) -> Iterator[Frame]:
         room = [TexturedPlane(p.origin, p.axis_u, p.axis_v, p.length_u, p.length_v,
                               np.full_like(p.texture, 140)) for p in room]
     noise = 0.0 if mode == 'plain' else 2.0
-    renderers = [Renderer(rig.left, room, noise_sigma=noise, seed=seed + 1),
-                 Renderer(rig.right, room, noise_sigma=noise, seed=seed + 2)]
+    renderers = (Renderer(rig.left, room, noise_sigma=noise, seed=seed + 1),
+                 Renderer(rig.right, room, noise_sigma=noise, seed=seed + 2))
     faces = tuple(object_faces('bottle', (0.065, 0.065, 0.2)))
     for _ in range(poses):
         angle = math.radians(rng.uniform(60.0, 88.0)) * rng.choice([-1.0, 1.0])
@@ -157,13 +158,8 @@ def render_frames(mode: str, poses: int, seed: int = 3) -> Iterator[Frame]:
         scene = [SceneObject('green', faces, COLOURS_BGR['green'], rotation, position)]
         pan, tilt = look_at(position + rng.normal(0.0, 0.05, 3), DEFAULT_GEOMETRY)
         cams = camera_poses(pan, tilt, DEFAULT_GEOMETRY)
-        images = []
-        for renderer, frame in zip(renderers, ('camera_left', 'camera_right'), strict=True):
-            image = renderer.render(scene, cams[frame], rng).image
-            if mode == 'jpeg':
-                _, jpeg = cv2.imencode('.jpg', image, [cv2.IMWRITE_JPEG_QUALITY, 80])
-                image = cv2.imdecode(jpeg, cv2.IMREAD_COLOR)
-            images.append(image)
+        images = render_stereo_pair(renderers, scene, cams, rng,
+                                    jpeg_quality=80 if mode == 'jpeg' else None)
         yield images[0], images[1], pan, tilt, position, rotation[:, 2]
 
 

@@ -33,20 +33,6 @@ DIAMETER, HEIGHT = 0.065, 0.2
 BINS = ((0.0, 30.0), (30.0, 60.0), (60.0, 75.0), (75.0, 88.1))
 
 
-def rendered_coverage(renderer: Renderer, obj: SceneObject, T_world_camera: np.ndarray
-                      ) -> np.ndarray:
-    """Coverage (H, W) of the renderer's object pixels: its own object pass (``_draw_group``,
-    the code ``render`` runs) over a black and a white float image, 1 - (I_white - I_black)."""
-    T_cw = invert_transform(T_world_camera)
-    R_cw, t_cw = T_cw[:3, :3], T_cw[:3, 3]
-    h, w = renderer.camera.height, renderer.camera.width
-    images = [np.zeros((h, w, 3), np.float32), np.ones((h, w, 3), np.float32)]
-    for image in images:
-        for group in renderer._object_groups([obj], R_cw, t_cw):
-            renderer._draw_group(image, group, [obj], R_cw, t_cw, {}, {})
-    return 1.0 - (images[1] - images[0])[..., 1].astype(float)
-
-
 def first_surface(origin: np.ndarray, dirs: np.ndarray, profile: np.ndarray) -> np.ndarray:
     """Per ray, which surface of the smooth solid it meets first: -1 none, 0 bottom cap,
     1 side, 2 top cap (entry into each frustum: slab entry if inside there, else the smaller
@@ -185,7 +171,7 @@ def main() -> None:
                     length = float(np.linalg.norm(pt - pb))
                     axis_uv = (pt - pb) / max(length, 1e-9)
                     centre_uv = 0.5 * (pb + pt)
-                    rendered = rendered_coverage(renderers[side], obj, T)
+                    rendered = renderers[side].object_coverage(obj, T)
                     vs, us = np.nonzero(rendered > 0.0)
                     box = (int(us.min()) - 3, int(vs.min()) - 3, int(us.max()) + 4,
                            int(vs.max()) + 4)

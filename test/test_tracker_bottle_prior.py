@@ -7,11 +7,17 @@ from __future__ import annotations
 import math
 from collections.abc import Iterator
 
-import cv2
 import numpy as np
 import pytest
 
-from ts_sim.render import COLOURS_BGR, Renderer, SceneObject, default_room, object_faces
+from ts_sim.render import (
+    COLOURS_BGR,
+    Renderer,
+    SceneObject,
+    default_room,
+    object_faces,
+    render_stereo_pair,
+)
 from ts_sim.shapes import BOTTLE_PROFILE
 from ts_tracker.camera_model import StereoRig
 from ts_tracker.config import pipeline_config_from_parameters
@@ -36,7 +42,7 @@ def _scenes(poses: int, seed: int, tilts_deg: tuple[float, float]) -> Iterator[t
     rig = StereoRig.default()
     rng = np.random.default_rng(seed)
     room = default_room(rng, 0.75)
-    renderers = [Renderer(rig.left, room, seed=seed + 1), Renderer(rig.right, room, seed=seed + 2)]
+    renderers = (Renderer(rig.left, room, seed=seed + 1), Renderer(rig.right, room, seed=seed + 2))
     faces = tuple(object_faces('bottle', SIZE))
     for _ in range(poses):
         rotation = _tilt(math.radians(rng.uniform(*tilts_deg)) * rng.choice([-1.0, 1.0]),
@@ -46,11 +52,7 @@ def _scenes(poses: int, seed: int, tilts_deg: tuple[float, float]) -> Iterator[t
         scene = [SceneObject('green', faces, COLOURS_BGR['green'], rotation, position)]
         pan, tilt = look_at(position + rng.normal(0.0, 0.05, 3), DEFAULT_GEOMETRY)
         cams = camera_poses(pan, tilt, DEFAULT_GEOMETRY)
-        images = []
-        for renderer, frame in zip(renderers, ('camera_left', 'camera_right'), strict=True):
-            image = renderer.render(scene, cams[frame], rng).image
-            _, jpeg = cv2.imencode('.jpg', image, [cv2.IMWRITE_JPEG_QUALITY, 80])
-            images.append(cv2.imdecode(jpeg, cv2.IMREAD_COLOR))
+        images = render_stereo_pair(renderers, scene, cams, rng, jpeg_quality=80)
         yield rig, images, pan, tilt, position, rotation[:, 2]
 
 

@@ -5,11 +5,17 @@ from __future__ import annotations
 
 import math
 
-import cv2
 import numpy as np
 import pytest
 
-from ts_sim.render import COLOURS_BGR, Renderer, SceneObject, default_room, object_faces
+from ts_sim.render import (
+    COLOURS_BGR,
+    Renderer,
+    SceneObject,
+    default_room,
+    object_faces,
+    render_stereo_pair,
+)
 from ts_tracker.camera_model import StereoRig, invert_transform, transform_points
 from ts_tracker.config import pipeline_config_from_parameters
 from ts_tracker.head_kinematics import DEFAULT_GEOMETRY, camera_poses, look_at
@@ -21,7 +27,7 @@ def _errors(shape: str, size: tuple[float, float, float], poses: int, seed: int
     rig = StereoRig.default()
     rng = np.random.default_rng(seed)
     room = default_room(rng, 0.75)
-    renderers = [Renderer(rig.left, room, seed=seed + 1), Renderer(rig.right, room, seed=seed + 2)]
+    renderers = (Renderer(rig.left, room, seed=seed + 1), Renderer(rig.right, room, seed=seed + 2))
     plain = StereoTracker(rig, pipeline_config_from_parameters({}).tracker)
     model = 'box' if shape == 'basket' else shape
     prior = StereoTracker(rig, pipeline_config_from_parameters(
@@ -37,11 +43,7 @@ def _errors(shape: str, size: tuple[float, float, float], poses: int, seed: int
                              rotation, position)]
         pan, tilt = look_at(position + rng.normal(0.0, 0.05, 3), DEFAULT_GEOMETRY)
         cams = camera_poses(pan, tilt, DEFAULT_GEOMETRY)
-        images = []
-        for renderer, frame in zip(renderers, ('camera_left', 'camera_right'), strict=True):
-            image = renderer.render(scene, cams[frame], rng).image
-            _, jpeg = cv2.imencode('.jpg', image, [cv2.IMWRITE_JPEG_QUALITY, 80])
-            images.append(cv2.imdecode(jpeg, cv2.IMREAD_COLOR))
+        images = render_stereo_pair(renderers, scene, cams, rng, jpeg_quality=80)
         depth = transform_points(invert_transform(cams['camera_left']), position[None])[0, 2]
         assert 0.8 <= depth <= 1.5
         for tracker, errors in zip((plain, prior), out, strict=True):

@@ -159,18 +159,6 @@ def test_fill_convex_samples_cell_centres_exactly() -> None:
     assert abs(float(np.mean(errors))) < 0.05  # cv2.fillConvexPoly: +0.50 cell per unit edge
 
 
-def _coverage(renderer: Renderer, obj: SceneObject, pose: np.ndarray) -> np.ndarray:
-    """The renderer's own object pass over a black and a white image: 1 - (white - black)."""
-    T = invert_transform(pose)
-    R_cw, t_cw = T[:3, :3], T[:3, 3]
-    h, w = renderer.camera.height, renderer.camera.width
-    images = [np.zeros((h, w, 3), np.float32), np.ones((h, w, 3), np.float32)]
-    for image in images:
-        for group in renderer._object_groups([obj], R_cw, t_cw):
-            renderer._draw_group(image, group, [obj], R_cw, t_cw, {}, {})
-    return 1.0 - (images[1] - images[0])[..., 1].astype(float)
-
-
 def _silhouette_measures(cover: np.ndarray, box: tuple[int, int, int, int], centre: np.ndarray,
                          axis: np.ndarray, cut: float) -> list[float]:
     """Centroid (u, v) of a coverage crop and its two area ends along ``axis`` from ``centre``:
@@ -201,7 +189,8 @@ def test_tipped_bottle_silhouette_matches_the_exact_surface_in_both_views() -> N
     ends_world = position + np.outer([profile[0, 1], profile[-1, 1]], rotation[:, 2])
     for side, camera in (('left', RIG.left), ('right', RIG.right)):
         pose = poses[f'camera_{side}']
-        rendered = _coverage(Renderer(camera, [], noise_sigma=0.0, blur_sigma=0.0), obj, pose)
+        renderer = Renderer(camera, [], noise_sigma=0.0, blur_sigma=0.0)
+        rendered = renderer.object_coverage(obj, pose)
         vs, us = np.nonzero(rendered > 0.0)
         box = (int(us.min()) - 2, int(vs.min()) - 2, int(us.max()) + 3, int(vs.max()) + 3)
         reference = coverage(camera, pose, rotation, position, profile, box, sub=12)

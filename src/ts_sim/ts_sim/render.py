@@ -368,6 +368,19 @@ class Renderer:
         out = np.clip(image + 0.5, 0, 255).astype(np.uint8)
         return RenderResult(out, visible, silhouettes)
 
+    def object_coverage(self, obj: SceneObject, T_world_camera: Array) -> NDArray[np.float64]:
+        """Coverage (H, W) in [0, 1] of ``obj``'s pixels as :meth:`render` draws them (its own
+        object pass, no blur or noise): drawn over a black and over a white image, coverage is
+        1 - (white - black). For checking the silhouettes against an exact reference."""
+        T_cw = invert_transform(T_world_camera)
+        R_cw, t_cw = T_cw[:3, :3], T_cw[:3, 3]
+        h, w = self.camera.height, self.camera.width
+        images = [np.zeros((h, w, 3), np.float32), np.ones((h, w, 3), np.float32)]
+        for image in images:
+            for group in self._object_groups([obj], R_cw, t_cw):
+                self._draw_group(image, group, [obj], R_cw, t_cw, {}, {})
+        return 1.0 - (images[1] - images[0])[..., 1].astype(float)
+
     # -- background planes: homographies into the ideal image, then the lens distortion
     def _draw_room(self, R_cw: Array, t_cw: Array, eye: Array) -> NDArray[np.float32]:
         size = self._ideal_size
@@ -529,3 +542,25 @@ class Renderer:
             colour[b0:b1, a0:a1][draw] = albedo * shade
             sub_z[draw] = z[draw]
             owner[b0:b1, a0:a1][draw] = k
+
+
+def render_stereo_pair(
+    renderers: tuple[Renderer, Renderer],
+    objects: list[SceneObject],
+    camera_poses: dict[str, Array],
+    rng: np.random.Generator | None = None,
+    jpeg_quality: int | None = None,
+) -> list[NDArray[np.uint8]]:
+    """Left and right images of ``objects`` (poses ``camera_poses['camera_left'/'camera_right']``),
+    each through a JPEG encode and decode at ``jpeg_quality`` if given, as the compressed
+    image topics of the bags deliver them."""
+    images = []
+    for renderer, frame in zip(renderers, ('camera_left', 'camera_right'), strict=True):
+        image = renderer.render(objects, camera_poses[frame], rng).image
+        if jpeg_quality is not None:
+            ok, jpeg = cv2.imencode('.jpg', image, [cv2.IMWRITE_JPEG_QUALITY, int(jpeg_quality)])
+            if not ok:
+                raise RenderError(f'JPEG encoding failed at quality {jpeg_quality}')
+            image = cv2.imdecode(jpeg, cv2.IMREAD_COLOR)
+        images.append(image)
+    return images
