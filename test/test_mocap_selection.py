@@ -124,3 +124,50 @@ def test_figure8_live_equals_offline(ros_graph) -> None:
     print(f'figure8 live vs offline: worst relative score difference {worst:.3g}')
     # measured 8.7e-10 (the costs travel as 6 significant digits)
     assert worst <= 1e-6, worst
+
+
+@pytest.mark.flaky(reruns=1)  # one rerun after a machine stall: docs/robustness.md
+@pytest.mark.timeout(300)
+def test_figure8_selector_killed_and_restarted_mid_replay(ros_graph) -> None:
+    # the restarted selector gets the pool from its latched topics and the cost traces of both
+    # demonstrations from the human model's transient-local history
+    import signal
+
+    offline = json.loads(ros_graph.run('ts_select', str(BAG), '--json', check=True,
+                                       timeout=120.0).stdout)
+    ros_graph.start('human_model', 'human_model')
+    ros_graph.start('pool', 'pool')
+    ros_graph.start('selector', 'selector')
+    for name in ('human_model', 'pool', 'selector'):
+        ros_graph.wait_log(name, 'ready', timeout=60.0)
+    for topic in ('/human_model/hands', '/human_model/costs'):
+        ros_graph.run('ts_graph_wait', '--topic', topic, '--timeout', '30', check=True,
+                      timeout=40.0)
+    time.sleep(3.0)
+    play = ros_graph.start('play', 'bag_play', str(BAG), '--wait-for-subscribers',
+                           '/mocap/markers', '/demonstration/boundary')
+    ros_graph.wait_log('pool', 'demonstration 0 closed', timeout=60.0)
+    time.sleep(3.0)  # inside demonstration 1
+    assert play.alive()
+    ros_graph.signal('selector', signal.SIGKILL)
+    assert ros_graph.wait_exit('selector', timeout=5) == -signal.SIGKILL
+    ros_graph.start('selector_restarted', 'selector')
+    ros_graph.wait_log('selector_restarted', 'selector ready', timeout=60.0)
+    assert ros_graph.wait_exit('play', timeout=90) == 0, play.log()
+    ros_graph.wait_log('selector_restarted', 'from 2 demonstrations', timeout=30.0)
+    time.sleep(2.0)  # a late cost trace re-runs the selection: take the last one
+    scores_msg, selection_msg = _latest(ros_graph.env)
+    logs = '\n'.join(ros_graph.processes[n].log() for n in ('pool', 'selector_restarted'))
+    assert selection_from_message(selection_msg) == offline['selected'], logs
+    live = scores_from_message(scores_msg)
+    worst = 0.0
+    for entry in offline['task_spaces']:
+        got = live[entry['name']]
+        assert got['selected'] == entry['selected'], entry['name']
+        for key, value in [*entry['scores'].items(), ('score', entry['score'])]:
+            if value is None:
+                assert math.isnan(got[key])
+                continue
+            worst = max(worst, abs(got[key] - value) / max(abs(value), 1e-12))
+    print(f'figure8 selector restarted: worst relative score difference {worst:.3g}')
+    assert worst <= 1e-6, (worst, logs)

@@ -11,3 +11,4 @@ human_model:
     ik_iterations: 3
     ik_damping: 0.01
     min_markers: 4
+    history_depth: 12000

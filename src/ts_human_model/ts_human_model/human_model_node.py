@@ -61,6 +61,10 @@ _PARAMETERS = {
     'ik_iterations': (3, 'damped least-squares steps per frame (warm-started)'),
     'ik_damping': (0.01, 'base damping lambda_0 (m) of the IK'),
     'min_markers': (4, 'fewer visible mapped markers: hold the last solution'),
+    'history_depth': (12000, 'samples of /human_model/hands and /human_model/costs kept for '
+                             'late joiners (transient local): a pool or selector restarted '
+                             'inside a demonstration gets what it missed (12000: 2 min of '
+                             'frames at 100 Hz)'),
 }
 
 
@@ -83,9 +87,12 @@ class HumanModelNode(Node):
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.joint_pub = self.create_publisher(JointState, '/human_model/joint_states', reliable)
-        # hands and costs keep a history (transient local, 20 s at 100 Hz): a restarted pool or
-        # selector gets the samples it missed; volatile readers match as before
-        history = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE,
+        # hands and costs keep a history (transient local): a restarted pool or selector gets
+        # the samples it missed, the earlier demonstrations' too (a selector restarted inside
+        # figure8's second demonstration needs about 40 s of costs); volatile readers match as
+        # before
+        history = QoSProfile(depth=max(1, int(p['history_depth'])),
+                             reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.costs_pub = self.create_publisher(DiagnosticArray, '/human_model/costs', history)
         self.hands_pub = self.create_publisher(MarkerArray, '/human_model/hands', history)

@@ -9,4 +9,5 @@ pool:
     boundary_grace_s: 1.0
     reorder_window_s: 30.0
     state_dir: ''
+    history_depth: 12000
     object_topics: ['/tracker/objects', '/human_model/hands']

@@ -45,7 +45,6 @@ def latched(depth: int) -> QoSProfile:
 RELIABLE_1000 = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                            reliability=ReliabilityPolicy.RELIABLE,
                            durability=DurabilityPolicy.VOLATILE)
-HISTORY_1000 = latched(1000)
 
 
 class PoolNode(Node):
@@ -92,6 +91,10 @@ class PoolNode(Node):
             'object_topics', ['/tracker/objects', '/human_model/hands'],
             'topics with object observations in the /tracker/objects layout (MarkerArray, ns = '
             'object name): the tracker\'s objects and the human model\'s hands') if t]
+        history_depth = max(1, int(param(
+            'history_depth', 12000,
+            'depth of the transient-local readers of the object topics (what a restarted pool '
+            'can recover from a publisher\'s history; the human model keeps 12000 frames)')))
         for topic in dict.fromkeys(topics):  # deep: frames keep coming while the pool is built
             self.create_subscription(MarkerArray, topic,
                                      lambda msg, topic=topic: self._on_objects(msg, topic),
@@ -103,7 +106,7 @@ class PoolNode(Node):
             self.create_subscription(
                 MarkerArray, topic,
                 lambda msg, topic=topic: self._on_objects(msg, f'{topic} (history)'),
-                HISTORY_1000)
+                latched(history_depth))
         self.create_subscription(String, '/attention/salient_object', self._on_salient,
                                  latched(10))
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))

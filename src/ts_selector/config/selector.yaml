@@ -14,3 +14,4 @@ selector:
     variance_weight: 1.0
     attention_weight: 0.5
     boundary_grace_s: 1.0
+    history_depth: 12000

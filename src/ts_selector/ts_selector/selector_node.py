@@ -108,9 +108,13 @@ class SelectorNode(Node):
                                  QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
         # the human model keeps a history (transient local): a restarted selector gets the
         # samples it missed; a sample that comes on both readers is used once
+        history_depth = int(param('history_depth', 12000,
+                                  'depth of the transient-local reader of /human_model/costs '
+                                  '(what a restarted selector can recover; the human model '
+                                  'keeps as many)'))
         self.create_subscription(DiagnosticArray, '/human_model/costs',
                                  lambda msg: self._on_costs(msg, 'costs (history)'),
-                                 latched(1000))
+                                 latched(max(1, history_depth)))
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
         subscribe_boundaries(self, self._on_boundary)
         self.create_timer(0.25, self._on_timer)
