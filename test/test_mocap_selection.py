@@ -16,7 +16,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
 from ts_bringup.node_harness import latched_messages
-from ts_selector.conversions import scores_from_message, selection_from_message
+from ts_selector.conversions import difference_from_offline
 from ts_selector.offline import inputs_from_bags, select_from_bags
 from ts_selector.selection import default_criteria, select
 
@@ -107,20 +107,9 @@ def test_figure8_live_equals_offline(ros_graph) -> None:
     ros_graph.wait_log('selector', 'from 2 demonstrations', timeout=30.0)
     time.sleep(2.0)  # a late cost trace re-runs the selection: take the last one
     scores_msg, selection_msg = _latest(ros_graph.env)
-    logs = '\n'.join(ros_graph.processes[n].log() for n in ('pool', 'selector'))
     # the bag's stamped /demonstration/boundary: hands and costs are cut by their stamps, so
     # the same frames as offline, whatever the arrival order
-    assert selection_from_message(selection_msg) == offline['selected'], logs
-    live = scores_from_message(scores_msg)
-    worst = 0.0
-    for entry in offline['task_spaces']:
-        got = live[entry['name']]
-        assert got['selected'] == entry['selected']
-        for key, value in [*entry['scores'].items(), ('score', entry['score'])]:
-            if value is None:
-                assert math.isnan(got[key])
-                continue
-            worst = max(worst, abs(got[key] - value) / max(abs(value), 1e-12))
+    worst = difference_from_offline(scores_msg, selection_msg, offline)
     print(f'figure8 live vs offline: worst relative score difference {worst:.3g}')
     # measured 8.7e-10 (the costs travel as 6 significant digits)
     assert worst <= 1e-6, worst
@@ -158,16 +147,6 @@ def test_figure8_selector_killed_and_restarted_mid_replay(ros_graph) -> None:
     time.sleep(2.0)  # a late cost trace re-runs the selection: take the last one
     scores_msg, selection_msg = _latest(ros_graph.env)
     logs = '\n'.join(ros_graph.processes[n].log() for n in ('pool', 'selector_restarted'))
-    assert selection_from_message(selection_msg) == offline['selected'], logs
-    live = scores_from_message(scores_msg)
-    worst = 0.0
-    for entry in offline['task_spaces']:
-        got = live[entry['name']]
-        assert got['selected'] == entry['selected'], entry['name']
-        for key, value in [*entry['scores'].items(), ('score', entry['score'])]:
-            if value is None:
-                assert math.isnan(got[key])
-                continue
-            worst = max(worst, abs(got[key] - value) / max(abs(value), 1e-12))
+    worst = difference_from_offline(scores_msg, selection_msg, offline)
     print(f'figure8 selector restarted: worst relative score difference {worst:.3g}')
     assert worst <= 1e-6, (worst, logs)

@@ -12,7 +12,6 @@ and inside one.
 from __future__ import annotations
 
 import json
-import math
 import signal
 import time
 from pathlib import Path
@@ -24,7 +23,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
 from ts_bringup.node_harness import latched_messages
-from ts_selector.conversions import scores_from_message, selection_from_message
+from ts_selector.conversions import difference_from_offline
 from ts_selector.track_bags import write_track_bag
 from ts_sim.scenario import load_scenario
 from ts_sim.teacher import generate_demonstrations
@@ -41,23 +40,6 @@ def latest_selection(env: dict[str, str], timeout: float = 20.0) -> tuple[Diagno
                                  'selection': ('/task_space_selector/selection', String)},
                            timeout)
     return got['scores'], got['selection']  # type: ignore[return-value]
-
-
-def worst_difference(scores_msg: DiagnosticArray, selection_msg: String, offline: dict) -> float:
-    """Assert the same selection and task spaces; return the worst relative score difference."""
-    assert selection_from_message(selection_msg) == offline['selected']
-    live = scores_from_message(scores_msg)
-    assert [s.name for s in scores_msg.status] == [e['name'] for e in offline['task_spaces']]
-    worst = 0.0
-    for entry in offline['task_spaces']:
-        got = live[entry['name']]
-        assert got['selected'] == entry['selected'], entry['name']
-        for key, value in [*entry['scores'].items(), ('score', entry['score'])]:
-            if value is None:
-                assert math.isnan(got[key])
-                continue
-            worst = max(worst, abs(got[key] - value) / max(abs(value), 1e-12))
-    return worst
 
 
 @pytest.fixture(scope='module')
@@ -98,7 +80,7 @@ def test_selector_killed_and_restarted_mid_replay(ros_graph, track_bag) -> None:
     ros_graph.wait_log('selector_restarted', 'from 2 demonstrations', timeout=15)
     assert ros_graph.wait_exit('play', timeout=60) == 0
     ros_graph.wait_log('selector_restarted', f'from {N_DEMOS} demonstrations', timeout=30)
-    worst = worst_difference(*latest_selection(ros_graph.env), offline)
+    worst = difference_from_offline(*latest_selection(ros_graph.env), offline)
     print(f'selector restarted: worst relative score difference {worst:.3g}')
     assert worst <= 1e-6
 
@@ -128,7 +110,7 @@ def test_pool_killed_and_restarted_mid_replay_recovers_from_its_state(
     ros_graph.wait_log('selector', f'from {N_DEMOS} demonstrations', timeout=30)
     assert sorted(p.name.split('_', 1)[1] for p in state.iterdir()) == [
         f'demonstration_{i}' for i in range(N_DEMOS)]
-    worst = worst_difference(*latest_selection(ros_graph.env), offline)
+    worst = difference_from_offline(*latest_selection(ros_graph.env), offline)
     print(f'pool restarted: worst relative score difference {worst:.3g}')
     assert worst <= 1e-6
 
@@ -163,7 +145,7 @@ def test_pool_killed_inside_a_demonstration_recovers_from_the_history(
     ros_graph.wait_log('selector', f'from {N_DEMOS} demonstrations', timeout=30)
     log = ros_graph.processes['pool_restarted'].log()
     assert 'rejected' not in log, log
-    worst = worst_difference(*latest_selection(ros_graph.env), offline)
+    worst = difference_from_offline(*latest_selection(ros_graph.env), offline)
     print(f'pool killed inside a demonstration: worst relative score difference {worst:.3g}')
     assert worst <= 1e-6
 

@@ -4,7 +4,6 @@ ts_select on the same bag (relative difference <= 1e-6)."""
 from __future__ import annotations
 
 import json
-import math
 import time
 from pathlib import Path
 
@@ -15,7 +14,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
 from ts_bringup.node_harness import in_process_ros, latched_messages
-from ts_selector.conversions import scores_from_message, selection_from_message
+from ts_selector.conversions import difference_from_offline
 from ts_selector.track_bags import write_track_bag
 from ts_sim.scenario import load_scenario
 from ts_sim.teacher import generate_demonstrations
@@ -52,19 +51,7 @@ def test_live_equals_offline(ros_graph, tmp_path: Path) -> None:
     ros_graph.wait_log('selector', f'from {len(demos)} demonstrations', timeout=30.0)
     scores_msg, selection_msg = _latest(ros_graph.env)
 
-    assert selection_from_message(selection_msg) == result['selected']
-    live = scores_from_message(scores_msg)
-    assert [s.name for s in scores_msg.status] == [e['name'] for e in result['task_spaces']]
-    worst = 0.0
-    for entry in result['task_spaces']:
-        got = live[entry['name']]
-        assert got['selected'] == entry['selected']
-        for key, value in [*entry['scores'].items(), ('score', entry['score'])]:
-            if value is None:
-                assert math.isnan(got[key])
-                continue
-            rel = abs(got[key] - value) / max(abs(value), 1e-12)
-            worst = max(worst, rel)
+    worst = difference_from_offline(scores_msg, selection_msg, result)
     print(f"live vs offline: worst relative score difference {worst:.3g}")
     assert worst <= 1e-6, worst
 

@@ -8,6 +8,7 @@ reader (the live/offline test) recovers it bit for bit.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import yaml
@@ -71,6 +72,35 @@ def selection_from_message(msg: String) -> list[str]:
     """Inverse of :func:`result_to_selection`."""
     data = yaml.safe_load(msg.data)
     return [str(v) for v in data] if isinstance(data, list) else []
+
+
+def difference_from_offline(scores: DiagnosticArray, selection: String,
+                            offline: Mapping[str, Any]) -> float:
+    """Worst relative difference of the published scores from a ``ts_select --json`` result
+    (its ``selected`` and ``task_spaces``): how the live selector and the offline path are
+    checked against each other. ValueError names the first disagreement that is not a number:
+    the selection, the task spaces or their order, a selected flag, a score NaN on one side."""
+    if selection_from_message(selection) != list(offline['selected']):
+        raise ValueError(f'selection {selection_from_message(selection)} differs from the '
+                         f'offline {offline["selected"]}')
+    names = [e['name'] for e in offline['task_spaces']]
+    if [st.name for st in scores.status] != names:
+        raise ValueError(f'task spaces {[st.name for st in scores.status]} differ from the '
+                         f'offline {names}')
+    live = scores_from_message(scores)
+    worst = 0.0
+    for entry in offline['task_spaces']:
+        got = live[entry['name']]
+        if got['selected'] != entry['selected']:
+            raise ValueError(f'{entry["name"]}: selected {got["selected"]}, offline '
+                             f'{entry["selected"]}')
+        for key, value in [*entry['scores'].items(), ('score', entry['score'])]:
+            if value is None or math.isnan(got[key]):
+                if not (value is None and math.isnan(got[key])):
+                    raise ValueError(f'{entry["name"]} {key}: {got[key]}, offline {value}')
+                continue
+            worst = max(worst, abs(got[key] - value) / max(abs(value), 1e-12))
+    return worst
 
 
 def result_to_blending(result: SelectionResult, header: Header | None = None) -> JointTrajectory:
