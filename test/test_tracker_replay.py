@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 import rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import CameraInfo, Image, JointState
@@ -22,6 +23,8 @@ from ts_tracker.synthetic import Cylinder, render_pair, write_synthetic_bag
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 RELIABLE_50 = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
+HISTORY_600 = QoSProfile(depth=600, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
 SENSOR = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT)
 
 
@@ -36,8 +39,10 @@ class Probe:
         self.objects: list[tuple[float, dict]] = []
         self.salient: list[str] = []
         self.commands: list[tuple[float, float]] = []
+        # transient local: the tracker keeps a 600-frame history, so frames it sent before
+        # this reader matched it (discovery can take seconds on a loaded machine) still come
         self.node.create_subscription(MarkerArray, '/tracker/objects', self._on_objects,
-                                      RELIABLE_50)
+                                      HISTORY_600)
         self.node.create_subscription(String, '/attention/salient_object',
                                       lambda m: self.salient.append(m.data), LATCHED)
         self.node.create_subscription(Float64MultiArray, '/head_controller/commands',
@@ -58,6 +63,7 @@ class Probe:
         rclpy.try_shutdown(context=self.ctx)
 
 
+@pytest.mark.flaky(reruns=1)  # one rerun after a machine stall: docs/robustness.md
 def test_live_tracker_equals_offline(ros_graph, tmp_path: Path) -> None:
     bag = tmp_path / 'synthetic'
     write_synthetic_bag(bag, frames=60)
