@@ -28,7 +28,10 @@ BAG = WORKSPACE / 'bags' / 'leapfrog'
 PAIRS = 267  # stereo pairs in bags/leapfrog
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-RELIABLE_50 = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
+# transient local: the tracker keeps 600 frames (more than the bag's 267 pairs), so a frame sent
+# before this probe matched the tracker is still counted, not taken for a silent drop
+HISTORY_600 = QoSProfile(depth=600, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
 INPUTS = ('/stereo/left/image_raw/compressed', '/stereo/right/image_raw/compressed',
           '/stereo/left/camera_info', '/stereo/right/camera_info', '/head/joint_states',
           '/demonstration/boundary', '/demonstration/index')
@@ -61,7 +64,7 @@ def _replay(ros_graph, rate: str) -> tuple[int, list[str] | None]:
         if msg.markers:
             stamps.add((msg.markers[0].header.stamp.sec, msg.markers[0].header.stamp.nanosec))
 
-    node.create_subscription(MarkerArray, '/tracker/objects', on_objects, RELIABLE_50)
+    node.create_subscription(MarkerArray, '/tracker/objects', on_objects, HISTORY_600)
     node.create_subscription(String, '/task_space_selector/selection',
                              lambda m: got.__setitem__('selection', m), LATCHED)
     executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
