@@ -87,8 +87,8 @@ def _latest(env: dict[str, str], timeout: float = 20.0) -> tuple[DiagnosticArray
     return got['scores'], got['selection']  # type: ignore[return-value]
 
 
-@pytest.mark.timeout(240)
-def test_figure8_live_equals_offline(ros_graph) -> None:
+def _start_mocap_graph(ros_graph) -> dict:
+    """``ts_select``'s result on the bag, then human model, pool and selector up and connected."""
     offline = json.loads(ros_graph.run('ts_select', str(BAG), '--json', check=True,
                                        timeout=120.0).stdout)
     ros_graph.start('human_model', 'human_model')
@@ -101,6 +101,12 @@ def test_figure8_live_equals_offline(ros_graph) -> None:
         ros_graph.run('ts_graph_wait', '--topic', topic, '--timeout', '30', check=True,
                       timeout=40.0)
     time.sleep(3.0)
+    return offline
+
+
+@pytest.mark.timeout(240)
+def test_figure8_live_equals_offline(ros_graph) -> None:
+    offline = _start_mocap_graph(ros_graph)
     play = ros_graph.run('bag_play', str(BAG), '--wait-for-subscribers', '/mocap/markers',
                          '/demonstration/boundary', timeout=120.0)
     assert play.returncode == 0, play.stderr
@@ -122,17 +128,7 @@ def test_figure8_selector_killed_and_restarted_mid_replay(ros_graph) -> None:
     # demonstrations from the human model's transient-local history
     import signal
 
-    offline = json.loads(ros_graph.run('ts_select', str(BAG), '--json', check=True,
-                                       timeout=120.0).stdout)
-    ros_graph.start('human_model', 'human_model')
-    ros_graph.start('pool', 'pool')
-    ros_graph.start('selector', 'selector')
-    for name in ('human_model', 'pool', 'selector'):
-        ros_graph.wait_log(name, 'ready', timeout=60.0)
-    for topic in ('/human_model/hands', '/human_model/costs'):
-        ros_graph.run('ts_graph_wait', '--topic', topic, '--timeout', '30', check=True,
-                      timeout=40.0)
-    time.sleep(3.0)
+    offline = _start_mocap_graph(ros_graph)
     play = ros_graph.start('play', 'bag_play', str(BAG), '--wait-for-subscribers',
                            '/mocap/markers', '/demonstration/boundary')
     ros_graph.wait_log('pool', 'demonstration 0 closed', timeout=60.0)
