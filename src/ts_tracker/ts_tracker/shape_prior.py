@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -76,6 +77,45 @@ def _prism_triangles(n: int) -> NDArray[np.int64]:
     return np.array(triangles)
 
 
+def _triangle_tables(triangles: NDArray[np.int64], vertices: int) -> Array:
+    """(V, 3T) matrix taking per-vertex values to, per triangle (T, 3) ``(p0, p1, p2)``, the sum
+    ``p0 + p1 + p2`` (columns 0..T-1) and the edge differences ``p1 - p0`` (T..2T-1) and
+    ``p2 - p0`` (2T..3T-1), so that one matrix product gives them for every view, yaw and
+    per-vertex quantity (a difference of two entries is exact, as when subtracted directly)."""
+    count = len(triangles)
+    table = np.zeros((vertices, 3 * count))
+    t = np.arange(count)
+    for k in range(3):
+        table[triangles[:, k], t] += 1.0
+    table[triangles[:, 1], count + t] = 1.0
+    table[triangles[:, 0], count + t] = -1.0
+    table[triangles[:, 2], 2 * count + t] = 1.0
+    table[triangles[:, 0], 2 * count + t] = -1.0
+    return table
+
+
+class SilhouetteMoments(NamedTuple):
+    """Predicted silhouettes per view (left, right) and candidate yaw, each (2, K): area (px^2),
+    centroid ``u``, ``v`` and covariance entries ``uu``, ``uv``, ``vv`` (rectified px, px^2);
+    ``projected`` (2, 2): the projected centre in each view."""
+
+    area: Array
+    u: Array
+    v: Array
+    uu: Array
+    uv: Array
+    vv: Array
+    projected: Array
+
+
+# per view (left, right), the rows of the weighted triangle sums (see ShapePrior._moments) that
+# hold sum u, sum v, sum u^2, sum v^2, sum u v over the triangles' vertices ...
+_LINEAR_ROWS = np.array([[0, 2, 3, 11, 5], [1, 2, 7, 11, 8]])
+# ... and (sum u)^2, (sum v)^2, (sum u)(sum v)
+_SQUARED_ROWS = np.array([[12, 20, 14], [16, 20, 17]])
+_VIEWS = np.arange(2)[:, None]
+
+
 class ShapePrior:
     """Predicts silhouette moments of a :class:`ShapeModel` in a rectified rig and corrects
     triangulated centroids with them."""
@@ -83,11 +123,17 @@ class ShapePrior:
     def __init__(self, model: ShapeModel, rig: StereoRig, yaw_step_deg: float = 6.0) -> None:
         self.model = model
         self.rig = rig
+        fx, fy, cx, cy = rig.left.fx, rig.left.fy, rig.left.cx, rig.left.cy
+        self._fx, self._fy, self._cx, self._cy = fx, fy, cx, cy
+        self._baseline = rig.baseline
+        # (X, Y, Z) in the left rectified frame -> (u_left Z, u_right Z + fx B, v Z, Z)
+        self._camera = np.array([[fx, fx, 0.0, 0.0], [0.0, 0.0, fy, 0.0], [cx, cx, cy, 1.0]])
         section = model.section()
         h = 0.5 * model.size[2]
         self._local = np.vstack([np.column_stack([section, np.full(len(section), -h)]),
                                  np.column_stack([section, np.full(len(section), h)])])
         self._triangles = _prism_triangles(len(section))
+        self._tables = _triangle_tables(self._triangles, len(self._local))
         period = model.yaw_period
         if period > 0.0:
             count = max(round(math.degrees(period) / yaw_step_deg), 1)
@@ -97,6 +143,10 @@ class ShapePrior:
         else:
             self._yaws = np.zeros(1)
             self._fine = np.zeros(1)
+        # the vertices (3, V), and turned by each candidate yaw of the two searches (3, K V)
+        self._vertices = np.ascontiguousarray(self._local.T)
+        self._coarse_vertices = self._turned_vertices(self._yaws)
+        self._fine_vertices = self._turned_vertices(self._fine)
         # fine search only around the previous yaw for this many fits between full searches
         # (faster; 0 = always search the whole period, which the measured figures use)
         self.full_search_every = 0
@@ -108,14 +158,21 @@ class ShapePrior:
         self._previous_yaw = None
 
     # -- prediction ------------------------------------------------------------------------------
-    def _rotations(self, up: Array, yaws: Array) -> Array:
-        """Object -> left rectified rotations (K, 3, 3) with local z = ``up``."""
+    @staticmethod
+    def _basis(up: Array) -> Array:
+        """(3, 3) rows x0, y0, z: the object frame at yaw 0 with local z = ``up`` (left
+        rectified frame)."""
         z = up / math.sqrt(float(up @ up))
         ref = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 0.0, 1.0])
         x0 = ref - float(ref @ z) * z
         x0 /= math.sqrt(float(x0 @ x0))
         y0 = np.array([z[1] * x0[2] - z[2] * x0[1], z[2] * x0[0] - z[0] * x0[2],
                        z[0] * x0[1] - z[1] * x0[0]])
+        return np.stack([x0, y0, z])
+
+    def _rotations(self, up: Array, yaws: Array) -> Array:
+        """Object -> left rectified rotations (K, 3, 3) with local z = ``up``."""
+        x0, y0, z = self._basis(up)
         c, s = np.cos(yaws)[:, None], np.sin(yaws)[:, None]
         R = np.empty((len(yaws), 3, 3))
         R[:, :, 0] = c * x0 + s * y0
@@ -123,46 +180,67 @@ class ShapePrior:
         R[:, :, 2] = z
         return R
 
+    def _turned_vertices(self, yaws: Array) -> Array:
+        """(3, K V): the object-frame vertices turned about z by each of ``yaws`` (K)."""
+        c, s = np.cos(yaws)[:, None], np.sin(yaws)[:, None]
+        x, y, z = self._local.T
+        return np.stack([c * x - s * y, s * x + c * y, np.broadcast_to(z, c.shape[:1] + z.shape)]
+                        ).reshape(3, -1)
+
+    @staticmethod
+    def _turned(projection: Array, yaw: float) -> Array:
+        """``projection`` (3, 4) of the object frame turned by ``yaw`` about its z."""
+        c, s = math.cos(yaw), math.sin(yaw)
+        return np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]]) @ projection
+
     def predict(self, centre: Array, up: Array, yaws: Array) -> tuple[Array, Array, Array]:
         """Per view (left, right) and candidate yaw: silhouette centroid (2, K, 2) and
         covariance (2, K, 2, 2) in rectified pixels, and the projected centre (2, 2)."""
-        c, cov, projected, _ = self._predict(centre, up, yaws)
-        return c, cov, projected
+        yaws = np.asarray(yaws, float)
+        m = self._moments(centre, self._basis(up) @ self._camera, self._turned_vertices(yaws))
+        cov = np.empty((*m.area.shape, 2, 2))
+        cov[..., 0, 0], cov[..., 1, 1] = m.uu, m.vv
+        cov[..., 0, 1] = cov[..., 1, 0] = m.uv
+        return np.stack([m.u, m.v], axis=-1), cov, m.projected
 
-    def _predict(self, centre: Array, up: Array, yaws: Array
-                 ) -> tuple[Array, Array, Array, Array]:
-        """:meth:`predict` and the silhouette areas (2, K) (px^2)."""
-        R = self._rotations(up, yaws)  # (K, 3, 3)
-        points = self._local @ R.transpose(0, 2, 1) + centre  # (K, V, 3)
-        left = self.rig.left
-        fx, fy, cx, cy = left.fx, left.fy, left.cx, left.cy
-        offsets = np.array([[0.0, 0.0, 0.0], [self.rig.baseline, 0.0, 0.0]])
-        p = points[None] - offsets[:, None, None, :]  # (2, K, V, 3)
-        z = np.maximum(p[..., 2], 1e-6)
-        x = (fx * p[..., 0] / z + cx)[..., self._triangles]  # (2, K, T, 3)
-        y = (fy * p[..., 1] / z + cy)[..., self._triangles]
-        # signed triangle moments (shoelace); a triangle counter-clockwise about its outward
-        # normal faces the camera when its image is clockwise (negative area). The front faces
-        # of a convex solid tile its silhouette without overlap.
-        x0, x1, x2 = x[..., 0], x[..., 1], x[..., 2]
-        y0, y1, y2 = y[..., 0], y[..., 1], y[..., 2]
-        a = 0.5 * ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0))
-        w = np.where(a < 0.0, -a, 0.0)
-        mx = (x0 + x1 + x2) / 3.0
-        my = (y0 + y1 + y2) / 3.0
-        sxx = (x0 * x0 + x1 * x1 + x2 * x2 + x0 * x1 + x1 * x2 + x2 * x0) / 6.0
-        syy = (y0 * y0 + y1 * y1 + y2 * y2 + y0 * y1 + y1 * y2 + y2 * y0) / 6.0
-        sxy = (2.0 * (x0 * y0 + x1 * y1 + x2 * y2) + x0 * y1 + x1 * y0 + x1 * y2 + x2 * y1
-               + x0 * y2 + x2 * y0) / 12.0
+    def _moments(self, centre: Array, projection: Array, vertices: Array) -> SilhouetteMoments:
+        """Silhouette moments of the solid at ``centre`` whose object frame is mapped into
+        the cameras by ``projection`` (3, 4) (object axes -> ``self._camera`` columns), for the
+        K turned vertex sets ``vertices`` (3, K V)."""
+        n = len(self._triangles)
+        count = len(self._local)
+        k = vertices.shape[1] // count
+        c0, c1, c2 = (float(a) for a in centre)
+        fx, fy, cx, cy, b = self._fx, self._fy, self._cx, self._cy, self._baseline
+        # homogeneous image coordinates, then pixels (u_left, u_right, v) of every vertex
+        offset = centre @ self._camera
+        offset[1] -= fx * b
+        image = projection.T @ vertices + offset[:, None]  # (4, K V)
+        uv = image[:3] / np.maximum(image[3], 1e-6)
+        # per triangle, view and yaw: sums of the coordinates, of their squares and products
+        # over the triangle's vertices, and edge vectors (one matrix product for all)
+        per_vertex = np.concatenate([uv, (uv[:, None] * uv[None]).reshape(9, -1)])
+        sums = (per_vertex.reshape(12 * k, count) @ self._tables).reshape(12, k, 3 * n)
+        first, edge1, edge2 = sums[..., :n], sums[:3, :, n:2 * n], sums[:3, :, 2 * n:]
+        # front-facing area of each triangle in each view (2, K, T) by the shoelace formula; a
+        # triangle counter-clockwise about its outward normal faces the camera when its image
+        # is clockwise (negative signed area). The front faces of a convex solid tile its
+        # silhouette without overlap.
+        w = np.maximum(0.5 * (edge2[:2] * edge1[2] - edge1[:2] * edge2[2]), 0.0)
+        # a triangle's first moments are area * sum / 3, its second ones area * (sum of
+        # squares + sum^2) / 12 (for u v: sum of products + sum_u sum_v)
+        squares = (first[:3, None] * first[None, :3]).reshape(9, k, n)
+        weighted = np.einsum('vkt,ckt->vck', w, np.concatenate([first, squares]))
+        moments = weighted[_VIEWS, _LINEAR_ROWS]  # (2, 5, K)
+        moments[:, 2:] += weighted[_VIEWS, _SQUARED_ROWS]
         area = np.maximum(w.sum(-1), 1e-9)
-        c = np.stack([(w * mx).sum(-1), (w * my).sum(-1)], axis=-1) / area[..., None]
-        cov = np.empty((*area.shape, 2, 2))
-        cov[..., 0, 0] = (w * sxx).sum(-1) / area - c[..., 0] ** 2
-        cov[..., 1, 1] = (w * syy).sum(-1) / area - c[..., 1] ** 2
-        cov[..., 0, 1] = cov[..., 1, 0] = (w * sxy).sum(-1) / area - c[..., 0] * c[..., 1]
-        q = centre - offsets
-        projected = np.column_stack([fx * q[:, 0] / q[:, 2] + cx, fy * q[:, 1] / q[:, 2] + cy])
-        return c, cov, projected, area
+        mu = moments[:, 0] / (3.0 * area)
+        mv = moments[:, 1] / (3.0 * area)
+        second = moments[:, 2:] / (12.0 * area)[:, None]
+        projected = np.array([[fx * c0 / c2 + cx, fy * c1 / c2 + cy],
+                              [fx * (c0 - b) / c2 + cx, fy * c1 / c2 + cy]])
+        return SilhouetteMoments(area, mu, mv, second[:, 0] - mu * mu, second[:, 2] - mu * mv,
+                                 second[:, 1] - mv * mv, projected)
 
     # -- correction ------------------------------------------------------------------------------
     def fit(self, centre: Array, up: Array, cov_left: Array, cov_right: Array,
@@ -178,8 +256,15 @@ class ShapePrior:
         grows a silhouette by delta px all round adds delta * cov^(1/2) to its covariance (exact
         for an ellipse), which is anisotropic for an elongated silhouette and would otherwise be
         read as a yaw; delta = (observed - predicted area) / perimeter."""
-        observed = np.stack([cov_left, cov_right])[:, None]  # (2, 1, 2, 2)
-        scale = np.trace(observed, axis1=-2, axis2=-1)
+        return self._fit(centre, self._basis(up) @ self._camera, cov_left, cov_right, areas)
+
+    def _fit(self, centre: Array, projection: Array, cov_left: Array, cov_right: Array,
+             areas: tuple[float, float] | None) -> tuple[float, Array]:
+        observed = np.array([[cov_left[0, 0], cov_left[0, 1], cov_left[1, 1]],
+                             [cov_right[0, 0], cov_right[0, 1], cov_right[1, 1]]], float)
+        o_uu, o_uv, o_vv = observed[:, 0:1], observed[:, 1:2], observed[:, 2:3]  # (2, 1)
+        scale = o_uu + o_vv
+        observed_area = None if areas is None else np.array(areas, float)[:, None]
         best = 0.0
         searches: tuple[Array, ...] = (self._yaws, self._fine)
         if len(self._yaws) == 1:
@@ -193,20 +278,23 @@ class ShapePrior:
         for k, grid in enumerate(searches):
             if len(grid) == 0:
                 continue
-            yaws = grid if k == 0 else best + grid
-            c, cov, projected, area = self._predict(centre, up, yaws)
-            if areas is not None:
-                cov = _dilated(cov, area, np.asarray(areas, float)[:, None])
+            if k == 0:
+                yaws, m = grid, self._moments(centre, projection, self._coarse_vertices)
+            else:
+                yaws = best + grid
+                m = self._moments(centre, self._turned(projection, best), self._fine_vertices)
+            uu, uv, vv = m.uu, m.uv, m.vv
+            if observed_area is not None:
+                uu, uv, vv = _dilated_parts(uu, uv, vv, m.area, observed_area)
             # a threshold or blur dilates the observed mask: compare the anisotropic parts
-            d = cov - observed
-            cost = (((d[..., 0, 0] - d[..., 1, 1]) / scale) ** 2
-                    + 4.0 * (d[..., 0, 1] / scale) ** 2).sum(0)
+            cost = (((uu - o_uu - (vv - o_vv)) / scale) ** 2
+                    + 4.0 * ((uv - o_uv) / scale) ** 2).sum(0)
             i = int(np.argmin(cost))
             best = float(yaws[i])
-        offsets = c - projected[:, None]  # (2, K, 2)
+        offsets = np.stack([m.u, m.v], axis=-1) - m.projected[:, None]  # (2, K, 2)
         if 0 < i < len(yaws) - 1:
             # the minimum of the parabola through three costs; offsets interpolated to it
-            left, centre_cost, right = cost[i - 1], cost[i], cost[i + 1]
+            left, centre_cost, right = float(cost[i - 1]), float(cost[i]), float(cost[i + 1])
             curvature = left - 2.0 * centre_cost + right
             shift = 0.5 * (left - right) / curvature if curvature > 0.0 else 0.0
             shift = min(max(shift, -0.5), 0.5)
@@ -228,35 +316,54 @@ class ShapePrior:
         in the left rectified frame. The offsets are predicted at the plain triangulation (and
         up to ``iterations - 1`` more times at the corrected centre, while it moves more than
         ``settle_m``)."""
-        uv_left = np.asarray(centroid_left, float)
-        uv_right = np.asarray(centroid_right, float)
-        centre = self.rig.points_from_rectified(uv_left, uv_right)[0]
-        yaw, bias = self.fit(centre, up, cov_left, cov_right, areas)
+        ul, vl = (float(a) for a in centroid_left)
+        ur, vr = (float(a) for a in centroid_right)
+        projection = self._basis(up) @ self._camera
+        centre = self._triangulate(ul, vl, ur, vr)
+        yaw, bias = self._fit(centre, projection, cov_left, cov_right, areas)
         for k in range(iterations):
             if k > 0:
-                c, _, projected = self.predict(centre, up, np.array([yaw]))
-                bias = c[:, 0] - projected
+                m = self._moments(centre, self._turned(projection, yaw), self._vertices)
+                bias = np.stack([m.u[:, 0], m.v[:, 0]], axis=-1) - m.projected
             previous = centre
-            centre = self.rig.points_from_rectified(uv_left - bias[0], uv_right - bias[1])[0]
-            if float(np.linalg.norm(centre - previous)) < settle_m:
+            (bl_u, bl_v), (br_u, br_v) = bias.tolist()
+            centre = self._triangulate(ul - bl_u, vl - bl_v, ur - br_u, vr - br_v)
+            if math.dist(centre, previous) < settle_m:
                 break
         return centre
 
+    def _triangulate(self, ul: float, vl: float, ur: float, vr: float) -> Array:
+        """``StereoRig.points_from_rectified`` of one pair of rectified pixels, in plain floats
+        (the same operations in the same order; NaN for a disparity <= 0)."""
+        d = ul - ur
+        if not d > 0.0:
+            return np.full(3, math.nan)
+        Z = self._fx * self._baseline / d
+        v = 0.5 * (vl + vr)
+        return np.array([(ul - self._cx) * Z / self._fx, (v - self._cy) * Z / self._fy, Z])
 
-def _dilated(cov: Array, area: Array, observed_area: Array) -> Array:
-    """Covariances (..., 2, 2) of silhouettes of ``area`` grown all round until they have
-    ``observed_area``: + delta * cov^(1/2), delta = area growth / perimeter (of the ellipse of
-    the same second moments)."""
-    a, b, c = cov[..., 0, 0], cov[..., 0, 1], cov[..., 1, 1]
+
+def _dilated_parts(a: Array, b: Array, c: Array, area: Array, observed_area: Array
+                   ) -> tuple[Array, Array, Array]:
+    """Covariance entries uu ``a``, uv ``b``, vv ``c`` of silhouettes of ``area`` grown all
+    round until they have ``observed_area``: + delta * cov^(1/2), delta = area growth /
+    perimeter (of the ellipse of the same second moments)."""
     det = np.maximum(a * c - b * b, 1e-12)
     root_det = np.sqrt(det)
     norm = np.sqrt(np.maximum(a + c + 2.0 * root_det, 1e-12))
     # semi-axes A, B = 2 sqrt(lambda); perimeter about 2 pi sqrt((A^2 + B^2) / 2)
     perimeter = 2.0 * math.pi * np.sqrt(2.0 * (a + c))
     delta = (observed_area - area) / perimeter
-    out = cov.copy()
-    out[..., 0, 0] += delta * (a + root_det) / norm
-    out[..., 1, 1] += delta * (c + root_det) / norm
-    out[..., 0, 1] += delta * b / norm
-    out[..., 1, 0] = out[..., 0, 1]
+    return (a + delta * (a + root_det) / norm, b + delta * b / norm,
+            c + delta * (c + root_det) / norm)
+
+
+def _dilated(cov: Array, area: Array, observed_area: Array) -> Array:
+    """Covariances (..., 2, 2) of silhouettes of ``area`` grown all round until they have
+    ``observed_area`` (:func:`_dilated_parts`)."""
+    a, b, c = _dilated_parts(cov[..., 0, 0], cov[..., 0, 1], cov[..., 1, 1], area,
+                             observed_area)
+    out = np.empty_like(cov)
+    out[..., 0, 0], out[..., 1, 1] = a, c
+    out[..., 0, 1] = out[..., 1, 0] = b
     return out
