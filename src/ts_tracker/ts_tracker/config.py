@@ -34,6 +34,7 @@ _DESCRIPTIONS = {
     'segmentation.hue_ramp': 'soft edges only: hue fall-off outside the ranges (0 = none)',
     'segmentation.border_margin_px': 'drop blobs this close to the image border (-1 = keep)',
     'segmentation.fill_holes': 'fill holes of each fine mask (solid silhouettes)',
+    'segmentation.linear_edges': 'edge pixels weigh their matted coverage (linear in it)',
     'stereo.epipolar_tolerance_px': 'largest row difference of matched rectified centroids (px)',
     'stereo.epipolar_fraction': 'extra row tolerance as a fraction of the blob minor extent',
     'stereo.min_depth_m': 'nearest accepted depth (m)',

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from ts_tracker.bottle_prior import BottleModel
 from ts_tracker.errors import ConfigError, ImageError
+from ts_tracker.matting import linear_coverage
 from ts_tracker.shape_prior import ShapeModel
 
 HsvRange = tuple[tuple[int, int, int], tuple[int, int, int]]
@@ -84,7 +85,10 @@ class SegmentationConfig:
     the saturation/value ramp of the soft full-resolution membership (0 = binary mask). Blobs
     reaching within ``border_margin_px`` of the image border are cut off and dropped (their
     centroid would be biased); -1 keeps them. ``fill_holes`` makes each fine mask solid (dark
-    inner walls of a container or shaded faces are part of the silhouette)."""
+    inner walls of a container or shaded faces are part of the silhouette). ``linear_edges``
+    replaces the membership of the edge pixels by their matted coverage
+    (:func:`ts_tracker.matting.linear_coverage`), linear in how much of the pixel the object
+    covers whatever lies behind it."""
 
     downscale: int = 2
     morphology_kernel: int = 3
@@ -94,6 +98,7 @@ class SegmentationConfig:
     hue_ramp: float = 0.0
     border_margin_px: int = 1
     fill_holes: bool = True
+    linear_edges: bool = False
 
     def __post_init__(self) -> None:
         if self.downscale not in (1, 2, 4):
@@ -304,9 +309,16 @@ class ViewSegmenter:
         if ramp > 0.0:
             weights = soft_membership(hsv, obj.hsv_ranges, ramp, self.config.hue_ramp)
             weights[support == 0] = 0.0
+            if self.config.linear_edges:
+                weights = linear_coverage(image_bgr[v0:v1, u0:u1], weights)
+                weights[support == 0] = 0.0
             return blob_from_mask(weights, (u0, v0))
         fine = cv2.bitwise_and(threshold(hsv, obj.hsv_ranges), support)
         if self.config.fill_holes:
             outlines, _ = cv2.findContours(fine, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
             cv2.drawContours(fine, outlines, -1, 255, thickness=cv2.FILLED)
+        if self.config.linear_edges:
+            weights = linear_coverage(image_bgr[v0:v1, u0:u1], fine.astype(np.float32) / 255.0)
+            weights[support == 0] = 0.0
+            return blob_from_mask(weights, (u0, v0))
         return blob_from_mask(fine, (u0, v0))

@@ -1,9 +1,9 @@
 # Object parameters of the 'place' scenes: shape priors with the measured object sizes (metres) and
-# the soft segmentation edges (sub-pixel silhouettes, also against other colours); the rest is default:
+# the soft segmentation edges with matted (linear) edge coverage; the rest is default:
 #   ts_track BAG --params src/ts_tracker/config/objects/place.yaml
 #   tracker --ros-args --params-file src/ts_tracker/config/objects/place.yaml
 tracker:
   ros__parameters:
     red: {shape: cylinder, size_m: [0.06, 0.06, 0.09]}
     yellow: {shape: box, size_m: [0.07, 0.05, 0.05]}
-    segmentation: {edge_ramp: 15.0, hue_ramp: 20.0}
+    segmentation: {edge_ramp: 15.0, hue_ramp: 20.0, linear_edges: true}

@@ -1,0 +1,83 @@
+"""Linear coverage of edge pixels (ts_tracker.matting) against backgrounds of any colour."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from ts_tracker.matting import linear_coverage
+from ts_tracker.segmentation import (
+    ObjectColour,
+    SegmentationConfig,
+    ViewSegmenter,
+    blob_from_mask,
+    soft_membership,
+)
+
+GREEN_BGR = np.array([40.0, 170.0, 50.0])
+GREEN_HSV = (((45, 100, 50), (80, 255, 255)),)
+
+
+def _disc_over_two_backgrounds(centre: tuple[float, float], radius: float,
+                               left_bgr: tuple[int, int, int], right_bgr: tuple[int, int, int],
+                               size: int = 64, samples: int = 8) -> tuple[np.ndarray, np.ndarray]:
+    """A green disc rendered with exact-ish coverage (samples^2 subpixels per pixel) over a
+    background whose left half is ``left_bgr`` and right half ``right_bgr``; also the true
+    coverage."""
+    offsets = (np.arange(samples) + 0.5) / samples
+    yy, xx = np.mgrid[0:size, 0:size]
+    coverage = np.zeros((size, size))
+    for oy in offsets:
+        for ox in offsets:
+            coverage += (xx + ox - centre[0]) ** 2 + (yy + oy - centre[1]) ** 2 <= radius ** 2
+    coverage /= samples * samples
+    background = np.where((xx < size // 2)[..., None], np.array(left_bgr, float),
+                          np.array(right_bgr, float))
+    image = coverage[..., None] * GREEN_BGR + (1.0 - coverage[..., None]) * background
+    return np.clip(np.round(image), 0, 255).astype(np.uint8), coverage
+
+
+def test_coverage_is_linear_whatever_the_background() -> None:
+    # the right half violet (green and violet mix to grey: the HSV ramps give such pixels almost
+    # no weight), the left half a bright grey
+    image, truth = _disc_over_two_backgrounds((31.3, 30.6), 14.2, (200, 200, 200), (150, 60, 140))
+    hsv = cv2.cvtColor(image, cv2.COLOR_BGR2HSV)
+    soft = soft_membership(hsv, GREEN_HSV, 15.0, 20.0)
+    matted = linear_coverage(image, soft)
+    edge = (truth > 0.0) & (truth < 1.0)
+    near_edge = cv2.dilate(edge.astype(np.uint8), np.ones((7, 7), np.uint8)) > 0
+    assert np.abs(matted - truth).max() < 0.08
+    assert np.abs(matted - truth)[~near_edge].max() < 1e-6
+    # the soft membership is far off on the violet side, and the matting fixes the centroid
+    violet_edge = edge & (np.arange(64)[None, :] >= 32)
+    assert np.abs(soft - truth)[violet_edge].mean() > 0.2
+    true_blob = blob_from_mask(truth.astype(np.float32), (0, 0))
+    soft_blob = blob_from_mask(soft, (0, 0))
+    matted_blob = blob_from_mask(matted, (0, 0))
+    assert np.linalg.norm(soft_blob.centroid - true_blob.centroid) > 0.1
+    assert np.linalg.norm(matted_blob.centroid - true_blob.centroid) < 0.02
+    assert abs(matted_blob.area - true_blob.area) < 0.01 * true_blob.area
+
+
+def test_a_background_like_the_object_keeps_the_soft_membership() -> None:
+    # F and B too alike to tell apart: the band keeps the soft membership
+    image, _ = _disc_over_two_backgrounds((31.0, 31.0), 12.0, (45, 160, 55), (45, 160, 55))
+    soft = np.zeros((64, 64), np.float32)
+    soft[20:43, 20:43] = 1.0
+    soft[19, 20:43] = 0.4
+    matted = linear_coverage(image, soft)
+    assert matted[19, 30] == np.float32(0.4)
+
+
+def test_segmenter_linear_edges_moves_the_centroid_back() -> None:
+    image, truth = _disc_over_two_backgrounds((31.3, 30.6), 14.2, (200, 200, 200), (150, 60, 140))
+    image = cv2.copyMakeBorder(image, 40, 40, 40, 40, cv2.BORDER_REPLICATE)
+    green = ObjectColour('green', GREEN_HSV, min_area_px=40.0)
+    true_centroid = blob_from_mask(truth.astype(np.float32), (40, 40)).centroid
+    errors = {}
+    for linear in (False, True):
+        config = SegmentationConfig(edge_ramp=15.0, hue_ramp=20.0, linear_edges=linear)
+        blob = ViewSegmenter([green], config).detect(image).blobs['green'][0]
+        errors[linear] = float(np.linalg.norm(blob.centroid - true_centroid))
+    assert errors[False] > 0.1
+    assert errors[True] < 0.03

@@ -1,0 +1,66 @@
+"""Local colour matting of a blob's edge: membership that is linear in the pixel's coverage.
+
+An edge pixel that the object covers by a fraction alpha has the colour
+``c = alpha F + (1 - alpha) B`` (the renderer's antialiasing, the lens blur and JPEG's
+chroma filtering all mix linearly in the 8-bit values), with F the object's colour and B the
+background's next to it. The HSV ramps of :func:`ts_tracker.segmentation.soft_membership` are
+not linear in alpha, and how far they are off depends on B: a green bottle half over a violet box
+is grey (membership 0), half over the grey room about 0.3, so the silhouette shrinks on the
+violet side only, in one view only when the two views see different things behind an end. Here
+F and B are estimated per pixel as the mean colours of the nearby object core and nearby
+background (box filters over masks), and ``alpha = (c - B) . (F - B) / |F - B|^2`` (the
+projection onto the line between the two colours, as in closed-form local matting). A linear
+membership keeps the silhouette's moments through any symmetric blur. No ROS, numpy and OpenCV.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import cv2
+import numpy as np
+from numpy.typing import NDArray
+
+# F and B must differ by this much (8-bit RGB distance squared) for alpha to be estimated;
+# nearer colours keep the soft membership
+_MIN_CONTRAST2 = 30.0 ** 2
+
+
+def linear_coverage(
+    image_bgr: NDArray[np.uint8], weights: NDArray[np.float32], band_px: int = 2,
+    window_px: int = 4,
+) -> NDArray[np.float32]:
+    """Coverage in [0, 1] of the object whose soft membership in ``image_bgr`` (same ROI) is
+    ``weights``: 1 in the core (membership >= 0.5 eroded by ``band_px``), 0 outside the core
+    dilated by ``band_px``, and in the band between the matted alpha with F and B averaged over
+    a (2 ``window_px`` + 1)^2 window. Pixels whose window has no core or no background, or
+    whose F and B are too alike, keep their soft membership."""
+    core = (weights >= 0.5).view(np.uint8)
+    k = _kernel(band_px)
+    inner = cv2.erode(core, k)
+    outer = cv2.dilate(core, k)
+    ys, xs = np.nonzero(outer - inner)  # the band: neither core nor background
+    if ys.size == 0:
+        return weights
+    # box sums of [colour, 255] over the core's and the background's pixels
+    bgra = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2BGRA)
+    size = (2 * window_px + 1, 2 * window_px + 1)
+    core_sums, background_sums = (
+        cv2.boxFilter(cv2.bitwise_and(bgra, bgra, mask=mask), cv2.CV_32F, size,
+                      normalize=False, borderType=cv2.BORDER_CONSTANT)[ys, xs]
+        for mask in (inner, 1 - outer))
+    nf, nb = core_sums[:, 3] / 255.0, background_sums[:, 3] / 255.0
+    F = core_sums[:, :3] / np.maximum(nf, 1e-6)[:, None]
+    B = background_sums[:, :3] / np.maximum(nb, 1e-6)[:, None]
+    d = F - B
+    d2 = (d * d).sum(axis=1)
+    alpha = ((image_bgr[ys, xs] - B) * d).sum(axis=1) / np.maximum(d2, 1e-6)
+    usable = (nf > 0.5) & (nb > 0.5) & (d2 >= _MIN_CONTRAST2)
+    out = inner.astype(np.float32)
+    out[ys, xs] = np.where(usable, np.clip(alpha, 0.0, 1.0), weights[ys, xs])
+    return out
+
+
+@functools.lru_cache(maxsize=8)
+def _kernel(band_px: int) -> NDArray[np.uint8]:
+    return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * band_px + 1, 2 * band_px + 1))
