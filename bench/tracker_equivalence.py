@@ -5,12 +5,12 @@
 
 ``--save`` runs ``track_bag`` (``ts_tracker.offline``, the pipeline of ``ts_track`` and the
 ``tracker`` node) on ``bags/<scene>`` with ``--params src/ts_tracker/config/objects/<scene>.yaml``
-with whichever ts_tracker is first on the path (put an older checkout first with
-``PYTHONPATH=/tmp/trk_old/src/ts_tracker``) and saves every published position, axis and
-quaternion. ``--compare`` prints, per bag and object, the number of frames and the largest
-absolute differences of position (m) and axis (rad, angle between the axes); the exit code is 1
-when the tracked frames differ or a difference exceeds ``--tolerance`` (1e-6 m and rad), i.e.
-anything beyond floating-point reordering.
+and with the built-in defaults, with whichever ts_tracker is first on the path (put an older
+checkout first with ``PYTHONPATH=/tmp/trk_old/src/ts_tracker``), and saves every published
+position, axis and quaternion. ``--compare`` prints, per bag and object, the number of frames
+and the largest absolute differences of position (m) and axis (rad, angle between the axes);
+the exit code is 1 when the tracked frames differ or a difference exceeds ``--tolerance``
+(1e-6 m and rad), i.e. anything beyond floating-point reordering.
 """
 
 from __future__ import annotations
@@ -34,17 +34,19 @@ def save(path: Path, scenes: list[str]) -> None:
     arrays: dict[str, np.ndarray] = {}
     for scene in scenes:
         params = ROOT / 'src/ts_tracker/config/objects' / f'{scene}.yaml'
-        config = pipeline_config_from_parameters(load_parameters(params))
-        started = time.perf_counter()
-        result = track_bag(ROOT / 'bags' / scene, config, keep_outputs=True)
-        names = sorted({n for out in result.outputs for n in out.frame.objects})
-        for name in names:
-            rows = [(out.frame.stamp, *pose.position, *pose.axis, *pose.quaternion,
-                     float(pose.axis_measured))
-                    for out in result.outputs if (pose := out.frame.objects.get(name))]
-            arrays[f'{scene}/{name}'] = np.array(rows, float)
-        print(f'{scene}: {len(result.outputs)} pairs, objects {names}, '
-              f'{time.perf_counter() - started:.1f} s')
+        for label, flat in (('object file', load_parameters(params)), ('defaults', {})):
+            config = pipeline_config_from_parameters(flat)
+            started = time.perf_counter()
+            result = track_bag(ROOT / 'bags' / scene, config, keep_outputs=True)
+            names = sorted({n for out in result.outputs for n in out.frame.objects})
+            for name in names:
+                rows = [(out.frame.stamp, *pose.position, *pose.axis, *pose.quaternion,
+                         float(pose.axis_measured))
+                        for out in result.outputs if (pose := out.frame.objects.get(name))]
+                key = f'{scene}/{name}' if flat else f'{scene} (defaults)/{name}'
+                arrays[key] = np.array(rows, float)
+            print(f'{scene}, {label}: {len(result.outputs)} pairs, objects {names}, '
+                  f'{time.perf_counter() - started:.1f} s')
     np.savez(path, **arrays)
     print(f'wrote {path} (ts_tracker from {Path(ts_tracker.__file__).parent})')
 

@@ -142,6 +142,14 @@ class ViewDetections:
     cut_by_border: dict[str, int] = field(default_factory=dict)
 
 
+def to_hsv(image_bgr: NDArray[np.uint8]) -> NDArray[np.uint8]:
+    """``cv2.cvtColor(image_bgr, COLOR_BGR2HSV)`` of an (H, W, 3) image or box of one, converted
+    as one long row (the conversion is per pixel; OpenCV's costs about 0.3 us per row of a
+    narrow box, more than its pixels)."""
+    box = np.ascontiguousarray(image_bgr)
+    return cv2.cvtColor(box.reshape(1, -1, 3), cv2.COLOR_BGR2HSV).reshape(box.shape)
+
+
 def threshold(hsv: NDArray[np.uint8], ranges: Sequence[HsvRange]) -> NDArray[np.uint8]:
     """Binary mask (0/255) of the pixels of ``hsv`` inside any of ``ranges``."""
     mask = cv2.inRange(hsv, np.array(ranges[0][0], np.uint8), np.array(ranges[0][1], np.uint8))
@@ -209,12 +217,18 @@ def blob_from_mask(mask: NDArray, offset: tuple[int, int]) -> Blob | None:
     axis = np.array([math.cos(theta), math.sin(theta)])
     if axis[1] > 0 or (axis[1] == 0 and axis[0] < 0):  # canonical sign: pointing up in the image
         axis = -axis
-    ys, xs = np.nonzero(mask if binary else mask >= 0.5)
-    if xs.size == 0:
+    # the mask's pixels (weight >= 0.5) reach furthest along the axis, and span their bounding
+    # box, at the first or the last pixel of a row (the offset along the axis is linear in u)
+    inside = mask != 0 if binary else mask >= 0.5
+    ys = np.flatnonzero(inside.any(axis=1))
+    if ys.size == 0:
         return None
-    along = (xs + (offset[0] - cu)) * axis[0] + (ys + (offset[1] - cv)) * axis[1]
-    bbox = (int(xs.min()) + offset[0], int(ys.min()) + offset[1],
-            int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1))
+    first = inside.argmax(axis=1)[ys]
+    last = (inside.shape[1] - 1) - inside[:, ::-1].argmax(axis=1)[ys]
+    along = ((np.stack([first, last]) + (offset[0] - cu)) * axis[0]
+             + (ys + (offset[1] - cv)) * axis[1])
+    u_min, u_max = int(first.min()), int(last.max())
+    bbox = (u_min + offset[0], int(ys[0]) + offset[1], u_max - u_min + 1, int(ys[-1] - ys[0] + 1))
     return Blob(
         centroid=np.array([cu, cv]),
         area=float(area),
@@ -299,7 +313,7 @@ class ViewSegmenter:
         x, y, w, h = cv2.boundingRect(contour)
         u0, v0 = max(x * s - margin, 0), max(y * s - margin, 0)
         u1, v1 = min((x + w) * s + margin, width), min((y + h) * s + margin, height)
-        hsv = cv2.cvtColor(image_bgr[v0:v1, u0:u1], cv2.COLOR_BGR2HSV)
+        hsv = to_hsv(image_bgr[v0:v1, u0:u1])
         # other pixels of the same colour in the box belong to another blob: mask them out
         support = np.zeros(hsv.shape[:2], np.uint8)
         scaled = (contour * s + (s // 2 - u0, s // 2 - v0)).astype(np.int32)

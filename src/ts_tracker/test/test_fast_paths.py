@@ -1,0 +1,150 @@
+"""The tracker's faster formulations give what the direct computations give (no DDS).
+
+Each test computes a quantity the plain way (pixel by pixel, triangle by triangle, through the
+rig) and compares it with the code the tracker runs: exactly where only the order of the
+operations could differ, to floating-point rounding otherwise.
+"""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+import pytest
+
+from ts_tracker.camera_model import StereoRig
+from ts_tracker.segmentation import blob_from_mask, to_hsv
+from ts_tracker.shape_prior import ShapeModel, ShapePrior
+
+
+def _random_blob(rng: np.random.Generator, soft: bool) -> np.ndarray:
+    """A rotated ellipse with a hole and a stray patch in a box, binary (0/255) or soft."""
+    height, width = rng.integers(20, 90, size=2)
+    mask = np.zeros((height, width), np.uint8)
+    centre = (int(rng.integers(5, width - 5)), int(rng.integers(5, height - 5)))
+    axes = (int(rng.integers(3, max(width // 2, 4))), int(rng.integers(2, max(height // 3, 3))))
+    cv2.ellipse(mask, centre, axes, float(rng.uniform(0.0, 180.0)), 0.0, 360.0, 255, -1)
+    cv2.circle(mask, centre, int(rng.integers(0, 3)), 0, -1)
+    mask[rng.integers(0, height), rng.integers(0, width)] = 255
+    if not soft:
+        return mask
+    return cv2.GaussianBlur(mask.astype(np.float32) / 255.0, (5, 5), float(rng.uniform(0.5, 2.0)))
+
+
+@pytest.mark.parametrize('soft', [False, True])
+def test_blob_ends_and_bounding_box_are_those_of_every_pixel(soft: bool) -> None:
+    rng = np.random.default_rng(5)
+    for _ in range(60):
+        mask = _random_blob(rng, soft)
+        offset = (int(rng.integers(0, 500)), int(rng.integers(0, 400)))
+        blob = blob_from_mask(mask, offset)
+        assert blob is not None
+        ys, xs = np.nonzero(mask >= 0.5 if soft else mask)
+        cu, cv = blob.centroid
+        along = (xs + (offset[0] - cu)) * blob.axis[0] + (ys + (offset[1] - cv)) * blob.axis[1]
+        assert blob.extent == (float(along.min()) - 0.5, float(along.max()) + 0.5)
+        assert blob.bbox == (int(xs.min()) + offset[0], int(ys.min()) + offset[1],
+                             int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1))
+    assert blob_from_mask(np.zeros((5, 7), np.uint8), (0, 0)) is None
+    # weights all below one half: moments but no pixel inside
+    assert blob_from_mask(np.full((5, 7), 0.2, np.float32), (0, 0)) is None
+
+
+def test_colour_conversion_of_a_box_is_opencvs() -> None:
+    rng = np.random.default_rng(2)
+    image = rng.integers(0, 256, size=(120, 160, 3), dtype=np.uint8)
+    for v0, v1, u0, u1 in ((3, 90, 7, 31), (0, 120, 0, 160), (50, 51, 10, 90), (9, 60, 99, 100)):
+        box = image[v0:v1, u0:u1]
+        np.testing.assert_array_equal(to_hsv(box), cv2.cvtColor(box, cv2.COLOR_BGR2HSV))
+
+
+def _silhouettes_per_triangle(prior: ShapePrior, centre: np.ndarray, up: np.ndarray,
+                              yaws: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Centroids (2, K, 2), covariances (2, K, 2, 2) and areas (2, K) of the front-facing
+    triangles' union, summed triangle by triangle in each view."""
+    rig = prior.rig
+    fx, fy, cx, cy = rig.left.fx, rig.left.fy, rig.left.cx, rig.left.cy
+    centroids = np.zeros((2, len(yaws), 2))
+    covariances = np.zeros((2, len(yaws), 2, 2))
+    areas = np.zeros((2, len(yaws)))
+    for k, R in enumerate(prior._rotations(up, yaws)):
+        points = prior._local @ R.T + centre
+        for view, shift in enumerate((0.0, rig.baseline)):
+            uv = np.column_stack([fx * (points[:, 0] - shift) / points[:, 2] + cx,
+                                  fy * points[:, 1] / points[:, 2] + cy])
+            m00, m1, m2 = 0.0, np.zeros(2), np.zeros((2, 2))
+            for triangle in prior._triangles:
+                p0, p1, p2 = uv[triangle]
+                signed = 0.5 * ((p1[0] - p0[0]) * (p2[1] - p0[1])
+                                - (p2[0] - p0[0]) * (p1[1] - p0[1]))
+                if signed >= 0.0:  # faces away from the camera
+                    continue
+                a = -signed
+                m00 += a
+                m1 += a * (p0 + p1 + p2) / 3.0
+                m2 += a * (np.outer(p0, p0) + np.outer(p1, p1) + np.outer(p2, p2)
+                           + np.outer(p0 + p1 + p2, p0 + p1 + p2)) / 12.0
+            areas[view, k] = m00
+            centroids[view, k] = m1 / m00
+            covariances[view, k] = m2 / m00 - np.outer(m1 / m00, m1 / m00)
+    return centroids, covariances, areas
+
+
+@pytest.mark.parametrize(('shape', 'size'), [
+    ('box', (0.06, 0.06, 0.07)), ('box', (0.16, 0.16, 0.09)), ('cylinder', (0.065, 0.065, 0.07)),
+])
+def test_predicted_moments_are_the_sums_over_front_facing_triangles(
+    shape: str, size: tuple[float, float, float],
+) -> None:
+    rig = StereoRig.default()
+    prior = ShapePrior(ShapeModel(shape, size), rig)
+    rng = np.random.default_rng(8)
+    for _ in range(6):
+        centre = np.array([rng.uniform(-0.3, 0.3), rng.uniform(-0.2, 0.2), rng.uniform(0.6, 1.6)])
+        tilt = rng.uniform(0.1, 0.7)
+        up = np.array([rng.normal(0.0, 0.1), -math.cos(tilt), math.sin(tilt)])
+        yaws = rng.uniform(0.0, math.pi, size=5)
+        centroids, covariances, projected = prior.predict(centre, up, yaws)
+        ref_centroids, ref_covariances, ref_areas = _silhouettes_per_triangle(
+            prior, centre, up, yaws)
+        np.testing.assert_allclose(centroids, ref_centroids, rtol=0.0, atol=1e-9)
+        np.testing.assert_allclose(covariances, ref_covariances, rtol=1e-10, atol=1e-8)
+        areas = prior._moments(centre, prior._basis(up) @ prior._camera,
+                               prior._turned_vertices(yaws)).area
+        np.testing.assert_allclose(areas, ref_areas, rtol=1e-12)
+        for view, shift in enumerate((0.0, rig.baseline)):
+            assert projected[view, 0] == pytest.approx(
+                rig.left.fx * (centre[0] - shift) / centre[2] + rig.left.cx, abs=1e-9)
+            assert projected[view, 1] == pytest.approx(
+                rig.left.fy * centre[1] / centre[2] + rig.left.cy, abs=1e-9)
+
+
+def test_the_fine_search_grid_turns_about_the_coarse_yaw() -> None:
+    """The fine search's vertices turned by the grid and the projection turned by the best
+    coarse yaw predict what the vertices turned by their sum predict."""
+    rig = StereoRig.default()
+    prior = ShapePrior(ShapeModel('box', (0.07, 0.05, 0.05)), rig)
+    centre = np.array([0.1, -0.05, 1.2])
+    up = np.array([0.0, -math.cos(0.4), math.sin(0.4)])
+    projection = prior._basis(up) @ prior._camera
+    best = 0.7
+    turned = prior._moments(centre, prior._turned(projection, best), prior._fine_vertices)
+    direct = prior._moments(centre, projection, prior._turned_vertices(best + prior._fine))
+    for a, b in zip(turned, direct, strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-9)
+
+
+def test_triangulation_in_floats_is_the_rigs() -> None:
+    rig = StereoRig.default()
+    prior = ShapePrior(ShapeModel('box', (0.06, 0.06, 0.07)), rig)
+    rng = np.random.default_rng(4)
+    for _ in range(200):
+        left = rng.uniform([0.0, 0.0], [640.0, 480.0])
+        right = left - [rng.uniform(-5.0, 200.0), rng.normal(0.0, 2.0)]
+        expected = rig.points_from_rectified(left, right)[0]
+        got = prior._triangulate(*left, *right)
+        if left[0] - right[0] > 0.0:
+            assert np.array_equal(got, expected)
+        else:
+            assert np.isnan(got).all() and np.isnan(expected[2])
