@@ -1,6 +1,7 @@
 """Benchmark of the ts_tracker core and node (measures and prints; never asserts a time).
 
-    .venv/bin/python bench/bench_tracker.py [--pairs 300] [--node BAG --rate 2.0]
+    .venv/bin/python bench/bench_tracker.py [--pairs 300] [--configs ...] [--node BAG --rate 2.0]
+    .venv/bin/python bench/bench_tracker.py --ab /tmp/trk_old/src/ts_tracker [--rounds 3]
 
 1. Core: median and 95th percentile time of ``StereoTracker.process`` on one 640x480 stereo
    pair with 4 objects (red box, green cylinder, blue bottle, yellow box) rendered by ts_sim's
@@ -9,8 +10,15 @@
    same with shape priors for the two boxes and the cylinder (``<object>.shape``) and the soft
    segmentation edge (``segmentation.edge_ramp: 15``), as in ``config/objects/*.yaml``; then
    also with the bottle prior for the bottle (``shape: bottle`` and the profile of
-   ``config/objects/pour.yaml``).
-2. ``--node BAG``: replays BAG with ``bag_play --rate RATE`` into a running ``tracker`` node
+   ``config/objects/pour.yaml``); then also with the matted edge coverage
+   (``segmentation.linear_edges: true``), as the scene object files have it since 2026-12-15.
+   ``--configs`` picks some of the four (``defaults priors bottle linear``).
+2. ``--ab OLD_SRC``: the same core benchmark, alternately with the ts_tracker package of another
+   checkout (``OLD_SRC``, e.g. ``/tmp/trk_old/src/ts_tracker`` of ``git worktree add
+   /tmp/trk_old <commit>``, put first on ``PYTHONPATH`` of a subprocess) and with this one,
+   ``--rounds`` times each (old, new, old, new, ...); prints each run's CPU medians and the
+   table of both (the machine's load changes, so only runs side by side compare).
+3. ``--node BAG``: replays BAG with ``bag_play --rate RATE`` into a running ``tracker`` node
    (private ROS domain, loopback) and counts the ``/tracker/objects`` messages against the
    stereo pairs played (a 15 Hz bag at rate 2.0 is a 30 Hz stream).
 """
@@ -18,7 +26,9 @@
 from __future__ import annotations
 
 import argparse
+import json
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -68,9 +78,18 @@ def render_four_objects(seed: int = 3) -> tuple[np.ndarray, np.ndarray, dict[str
     return views[0], views[1], {'pan': pan, 'tilt': tilt, **truth}
 
 
-def _with_shape_priors(bottle: bool = False) -> TrackerConfig:
+CONFIGS = {
+    'defaults': 'built-in defaults (no prior)',
+    'priors': '3 shape priors (2 boxes, 1 cylinder) + soft edges',
+    'bottle': '3 shape priors + bottle prior + soft edges',
+    'linear': '3 shape priors + bottle prior + soft edges + linear edges',
+}
+
+
+def _with_shape_priors(bottle: bool = False, linear_edges: bool = False) -> TrackerConfig:
     """The default objects with the shape priors of the benchmark scene (the bottle's only with
-    ``bottle``)."""
+    ``bottle``), soft segmentation edges as in config/objects/*.yaml, and with
+    ``linear_edges`` their matted coverage."""
     priors = {'red': ('box', (0.06, 0.06, 0.07)), 'green': ('cylinder', (0.065, 0.065, 0.07)),
               'yellow': ('box', (0.06, 0.06, 0.06))}
     if bottle:
@@ -78,12 +97,23 @@ def _with_shape_priors(bottle: bool = False) -> TrackerConfig:
     objects = tuple(replace(o, shape=priors[o.name][0], size_m=priors[o.name][1],
                             profile=BOTTLE_PROFILE if o.name == 'blue' else o.profile)
                     if o.name in priors else o for o in DEFAULT_OBJECTS)
-    # as in config/objects/*.yaml: soft segmentation edges with the priors
-    return TrackerConfig(objects=objects,
-                         segmentation=SegmentationConfig(edge_ramp=15.0, hue_ramp=20.0))
+    segmentation = SegmentationConfig(edge_ramp=15.0, hue_ramp=20.0)
+    if linear_edges:  # only then: older checkouts (--ab) have no such field
+        segmentation = replace(segmentation, linear_edges=True)
+    return TrackerConfig(objects=objects, segmentation=segmentation)
 
 
-def bench_core(pairs: int, shape_priors: bool = False, bottle: bool = False) -> None:
+def tracker_config(name: str) -> TrackerConfig | None:
+    """The tracker configuration ``name`` of :data:`CONFIGS` (None: the built-in defaults)."""
+    if name == 'defaults':
+        return None
+    return _with_shape_priors(bottle=name in ('bottle', 'linear'), linear_edges=name == 'linear')
+
+
+def bench_core(pairs: int, name: str, quiet: bool = False) -> dict[str, float]:
+    """Times ``StereoTracker.process`` on the benchmark pair in configuration ``name``; returns
+    the medians (ms) of wall and CPU time, the wall p95, the JPEG decode of the pair and the
+    load average."""
     cv2.setNumThreads(1)
     jpeg_left, jpeg_right, info = render_four_objects()
     decode = []
@@ -92,8 +122,7 @@ def bench_core(pairs: int, shape_priors: bool = False, bottle: bool = False) -> 
         left = cv2.imdecode(jpeg_left, cv2.IMREAD_COLOR)
         right = cv2.imdecode(jpeg_right, cv2.IMREAD_COLOR)
         decode.append(time.perf_counter() - t)
-    tracker = StereoTracker(StereoRig.default(),
-                            _with_shape_priors(bottle) if shape_priors else None)
+    tracker = StereoTracker(StereoRig.default(), tracker_config(name))
     times, cpu = [], []
     for _ in range(pairs):
         t, c = time.perf_counter(), time.thread_time()
@@ -101,20 +130,54 @@ def bench_core(pairs: int, shape_priors: bool = False, bottle: bool = False) -> 
         cpu.append(time.thread_time() - c)
         times.append(time.perf_counter() - t)
     times_ms, cpu_ms = 1e3 * np.array(times), 1e3 * np.array(cpu)
-    load = os.getloadavg()[0]
-    label = ' with shape priors (2 boxes, 1 cylinder), edge_ramp 15' if shape_priors else ''
-    if bottle:
-        label += ' and the bottle prior'
-    print(f'core{label}: {pairs} stereo pairs 640x480, 4 objects, 1 thread (load average '
-          f'{load:.1f} on {os.cpu_count()} cores): wall median {np.median(times_ms):.2f} ms, p95 '
-          f'{np.percentile(times_ms, 95):.2f} ms ({1e3 / np.median(times_ms):.0f} pairs/s); '
-          f'CPU time median {np.median(cpu_ms):.2f} ms ({1e3 / np.median(cpu_ms):.0f} pairs/s); '
-          f'JPEG decode of the pair median {1e3 * np.median(decode):.2f} ms')
-    for name in ('red', 'green', 'blue', 'yellow'):
-        pose = result.objects.get(name)
-        error = (f'{1e3 * np.linalg.norm(pose.position - info[name]):.1f} mm'
-                 if pose else result.missing.get(name))
-        print(f'  {name}: {error}')
+    figures = {'wall_median': float(np.median(times_ms)),
+               'wall_p95': float(np.percentile(times_ms, 95)),
+               'cpu_median': float(np.median(cpu_ms)), 'decode': 1e3 * float(np.median(decode)),
+               'load': os.getloadavg()[0]}
+    if quiet:
+        return figures
+    print(f'core, {CONFIGS[name]}: {pairs} stereo pairs 640x480, 4 objects, 1 thread (load '
+          f'average {figures["load"]:.1f} on {os.cpu_count()} cores): wall median '
+          f'{figures["wall_median"]:.2f} ms, p95 {figures["wall_p95"]:.2f} ms '
+          f'({1e3 / figures["wall_median"]:.0f} pairs/s); CPU time median '
+          f'{figures["cpu_median"]:.2f} ms ({1e3 / figures["cpu_median"]:.0f} pairs/s); JPEG '
+          f'decode of the pair median {figures["decode"]:.2f} ms')
+    for obj in ('red', 'green', 'blue', 'yellow'):
+        pose = result.objects.get(obj)
+        error = (f'{1e3 * np.linalg.norm(pose.position - info[obj]):.1f} mm'
+                 if pose else result.missing.get(obj))
+        print(f'  {obj}: {error}')
+    return figures
+
+
+def bench_ab(old_src: Path, pairs: int, rounds: int, configs: list[str]) -> None:
+    """Alternating subprocess runs of the core benchmark with the ts_tracker package in
+    ``old_src`` first on the path ("old") and with the installed one ("new")."""
+    if not (old_src / 'ts_tracker' / 'tracker.py').is_file():
+        sys.stderr.write(f'bench_tracker: {old_src} holds no ts_tracker package\n')
+        raise SystemExit(2)
+    results: dict[str, list[dict[str, dict[str, float]]]] = {'old': [], 'new': []}
+    for r in range(rounds):
+        for label in ('old', 'new'):
+            env = dict(os.environ)
+            if label == 'old':
+                env['PYTHONPATH'] = os.pathsep.join(
+                    p for p in (str(old_src), env.get('PYTHONPATH', '')) if p)
+            out = subprocess.run(
+                [sys.executable, __file__, '--pairs', str(pairs), '--json', '--configs',
+                 *configs], env=env, check=True, capture_output=True, text=True).stdout
+            figures = json.loads(out.strip().splitlines()[-1])
+            results[label].append(figures)
+            cells = ', '.join(f'{c} {figures[c]["cpu_median"]:.2f}' for c in configs)
+            print(f'round {r + 1} {label}: CPU medians (ms) {cells}; JPEG decode '
+                  f'{figures[configs[0]]["decode"]:.2f} ms, load '
+                  f'{figures[configs[0]]["load"]:.1f}', flush=True)
+    print(f'\n| configuration | CPU median, {old_src} | CPU median, this checkout |')
+    print('|---|---|---|')
+    for c in configs:
+        old = ' / '.join(f'{run[c]["cpu_median"]:.2f}' for run in results['old'])
+        new = ' / '.join(f'{run[c]["cpu_median"]:.2f}' for run in results['new'])
+        print(f'| {CONFIGS[c]} | {old} ms | {new} ms |')
 
 
 def bench_node(bag: Path, rate: float) -> None:
@@ -165,10 +228,20 @@ def main() -> int:
     parser.add_argument('--pairs', type=int, default=300)
     parser.add_argument('--node', type=Path, default=None, help='bag to replay into the node')
     parser.add_argument('--rate', type=float, default=2.0)
+    parser.add_argument('--configs', nargs='+', choices=list(CONFIGS), default=list(CONFIGS))
+    parser.add_argument('--ab', type=Path, default=None,
+                        help='ts_tracker source folder of another checkout to compare with')
+    parser.add_argument('--rounds', type=int, default=3)
+    parser.add_argument('--json', action='store_true', help='print only the figures as JSON')
     args = parser.parse_args()
-    bench_core(args.pairs)
-    bench_core(args.pairs, shape_priors=True)
-    bench_core(args.pairs, shape_priors=True, bottle=True)
+    if args.ab is not None:
+        bench_ab(args.ab, args.pairs, args.rounds, args.configs)
+        return 0
+    if args.json:
+        print(json.dumps({c: bench_core(args.pairs, c, quiet=True) for c in args.configs}))
+        return 0
+    for name in args.configs:
+        bench_core(args.pairs, name)
     if args.node:
         bench_node(args.node, args.rate)
     return 0

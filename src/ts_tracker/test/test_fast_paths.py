@@ -14,8 +14,17 @@ import numpy as np
 import pytest
 
 from ts_tracker.camera_model import StereoRig
-from ts_tracker.segmentation import blob_from_mask, to_hsv
+from ts_tracker.segmentation import (
+    ObjectColour,
+    PlaneThresholds,
+    SegmentationConfig,
+    ViewSegmenter,
+    blob_from_mask,
+    threshold,
+    to_hsv,
+)
 from ts_tracker.shape_prior import ShapeModel, ShapePrior
+from ts_tracker.tracker import DEFAULT_OBJECTS
 
 
 def _random_blob(rng: np.random.Generator, soft: bool) -> np.ndarray:
@@ -49,6 +58,53 @@ def test_blob_ends_and_bounding_box_are_those_of_every_pixel(soft: bool) -> None
     assert blob_from_mask(np.zeros((5, 7), np.uint8), (0, 0)) is None
     # weights all below one half: moments but no pixel inside
     assert blob_from_mask(np.full((5, 7), 0.2, np.float32), (0, 0)) is None
+
+
+@pytest.mark.parametrize('kernel', [0, 3, 5])
+def test_coarse_components_are_those_of_the_whole_mask(kernel: int) -> None:
+    """Opening, closing and contours inside the mask's grown bounding box give the contours of
+    the whole mask: blobs anywhere (also at the image border), specks the opening removes,
+    gaps the closing fills."""
+    segmenter = ViewSegmenter((ObjectColour('red', (((0, 0, 0), (179, 255, 255)),)),),
+                              SegmentationConfig(morphology_kernel=kernel))
+    rng = np.random.default_rng(11)
+    for trial in range(80):
+        mask = np.zeros((60, 80), np.uint8)
+        for _ in range(rng.integers(0, 4)):
+            centre = (int(rng.integers(-3, 83)), int(rng.integers(-3, 63)))
+            axes = (int(rng.integers(1, 12)), int(rng.integers(1, 9)))
+            cv2.ellipse(mask, centre, axes, float(rng.uniform(0.0, 180.0)), 0.0, 360.0, 255, -1)
+        specks = rng.integers(0, 6)
+        mask[rng.integers(0, 60, specks), rng.integers(0, 80, specks)] = 255
+        mask[rng.integers(0, 60, specks), rng.integers(0, 80, specks)] = 0
+        whole = mask
+        if segmenter._kernel is not None:
+            whole = cv2.morphologyEx(whole, cv2.MORPH_OPEN, segmenter._kernel)
+            whole = cv2.morphologyEx(whole, cv2.MORPH_CLOSE, segmenter._kernel)
+        expected, _ = cv2.findContours(whole, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        got = segmenter._components(mask)
+        assert len(got) == len(expected), trial
+        for a, b in zip(got, expected, strict=True):
+            np.testing.assert_array_equal(a, b)
+
+
+def test_masks_from_the_planes_are_those_of_the_colour_image() -> None:
+    rng = np.random.default_rng(3)
+    hsv = rng.integers(0, 256, size=(48, 64, 3), dtype=np.uint8)
+    hsv[..., 0] %= 180
+    hsv[:4] = (0, 255, 255)
+    hsv[4:8] = (179, 0, 0)
+    ranges = [o.hsv_ranges for o in DEFAULT_OBJECTS]
+    for _ in range(40):
+        lo = rng.integers(0, [180, 256, 256])
+        hi = np.minimum(lo + rng.integers(0, 120, size=3), [179, 255, 255])
+        if rng.random() < 0.5:
+            hi[1:] = 255
+        ranges.append(((tuple(int(v) for v in lo), tuple(int(v) for v in hi)),))
+    ranges.append((((0, 0, 0), (179, 255, 255)),))
+    planes = PlaneThresholds(hsv)
+    for r in ranges + ranges[:3]:  # the second time from the tested channels
+        np.testing.assert_array_equal(planes.mask(r), threshold(hsv, r))
 
 
 def test_colour_conversion_of_a_box_is_opencvs() -> None:

@@ -158,6 +158,37 @@ def threshold(hsv: NDArray[np.uint8], ranges: Sequence[HsvRange]) -> NDArray[np.
     return mask
 
 
+class PlaneThresholds:
+    """The masks of :func:`threshold` for several objects' ranges in one HSV image, from its
+    H, S and V planes: each channel's bounds are tested once per image (the objects share most
+    of their S and V limits) and a range's mask is the AND of its three channels' masks. The
+    same masks as ``cv2.inRange`` of the 3-channel image, about 20 % faster for five ranges."""
+
+    def __init__(self, hsv: NDArray[np.uint8]) -> None:
+        self._planes = cv2.split(hsv)
+        self._tested: dict[tuple[int, int, int], NDArray[np.uint8]] = {}
+
+    def _channel(self, channel: int, lo: int, hi: int) -> NDArray[np.uint8]:
+        mask = self._tested.get((channel, lo, hi))
+        if mask is None:
+            plane = self._planes[channel]
+            if hi >= 255 and lo > 0:  # lo <= x: x > lo - 1
+                mask = cv2.threshold(plane, lo - 1, 255, cv2.THRESH_BINARY)[1]
+            else:
+                mask = cv2.inRange(plane, lo, hi)
+            self._tested[(channel, lo, hi)] = mask
+        return mask
+
+    def mask(self, ranges: Sequence[HsvRange]) -> NDArray[np.uint8]:
+        """Binary mask (0/255) of the pixels inside any of ``ranges``."""
+        out = None
+        for lo, hi in ranges:
+            inside = cv2.bitwise_and(self._channel(0, lo[0], hi[0]), self._channel(1, lo[1], hi[1]))
+            cv2.bitwise_and(inside, self._channel(2, lo[2], hi[2]), dst=inside)
+            out = inside if out is None else cv2.bitwise_or(out, inside, dst=out)
+        return out
+
+
 @functools.lru_cache(maxsize=64)
 def _membership_tables(
     ranges: tuple[HsvRange, ...], ramp: float, hue_ramp: float,
@@ -266,16 +297,13 @@ class ViewSegmenter:
             small = cv2.resize(image_bgr, (width // s, height // s), interpolation=cv2.INTER_AREA)
         else:
             small = image_bgr
-        hsv_small = cv2.cvtColor(small, cv2.COLOR_BGR2HSV)
+        thresholds = PlaneThresholds(cv2.cvtColor(small, cv2.COLOR_BGR2HSV))
         out = ViewDetections()
         margin = self.config.roi_margin_px
         for obj in self.objects:
-            mask = threshold(hsv_small, obj.hsv_ranges)
+            mask = thresholds.mask(obj.hsv_ranges)
             out.matched_px[obj.name] = int(cv2.countNonZero(mask)) * s * s
-            if self._kernel is not None:
-                mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, self._kernel)
-                mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, self._kernel)
-            contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+            contours = self._components(mask)
             blobs: list[Blob] = []
             if contours:
                 # area of the coarse component (contour polygon plus its boundary pixels)
@@ -294,6 +322,24 @@ class ViewSegmenter:
             blobs.sort(key=lambda b: -b.area)
             out.blobs[obj.name] = blobs
         return out
+
+    def _components(self, mask: NDArray[np.uint8]) -> Sequence[NDArray[np.int32]]:
+        """External contours (coarse pixels) of ``mask`` after opening and closing. Both are
+        done in the bounding box of the mask's pixels grown by more than they reach (three
+        kernel radii: the box's border then only meets zeros), which gives the contours of the
+        whole mask in a fraction of the time when the colour covers a small part of the view."""
+        x, y, w, h = cv2.boundingRect(mask)
+        if w == 0:
+            return ()
+        reach = 3 * (self.config.morphology_kernel // 2) + 1
+        u0, v0 = max(x - reach, 0), max(y - reach, 0)
+        box = mask[v0:min(y + h + reach, mask.shape[0]), u0:min(x + w + reach, mask.shape[1])]
+        if self._kernel is not None:
+            box = cv2.morphologyEx(box, cv2.MORPH_OPEN, self._kernel)
+            box = cv2.morphologyEx(box, cv2.MORPH_CLOSE, self._kernel)
+        contours, _ = cv2.findContours(box, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE,
+                                       offset=(u0, v0))
+        return contours
 
     def _cut_by_border(self, blob: Blob, width: int, height: int) -> bool:
         b = self.config.border_margin_px

@@ -162,13 +162,19 @@ class ShapePrior:
     def _basis(up: Array) -> Array:
         """(3, 3) rows x0, y0, z: the object frame at yaw 0 with local z = ``up`` (left
         rectified frame)."""
-        z = up / math.sqrt(float(up @ up))
-        ref = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 0.0, 1.0])
-        x0 = ref - float(ref @ z) * z
-        x0 /= math.sqrt(float(x0 @ x0))
-        y0 = np.array([z[1] * x0[2] - z[2] * x0[1], z[2] * x0[0] - z[0] * x0[2],
-                       z[0] * x0[1] - z[1] * x0[0]])
-        return np.stack([x0, y0, z])
+        ux, uy, uz = (float(a) for a in up)
+        norm = math.sqrt(ux * ux + uy * uy + uz * uz)
+        z0, z1, z2 = ux / norm, uy / norm, uz / norm
+        # x0: the reference axis (world x, or z when up is near x) minus its part along up
+        if abs(z0) < 0.9:
+            x = (1.0 - z0 * z0, -z0 * z1, -z0 * z2)
+        else:
+            x = (-z2 * z0, -z2 * z1, 1.0 - z2 * z2)
+        norm = math.sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2])
+        x0, x1, x2 = x[0] / norm, x[1] / norm, x[2] / norm
+        return np.array([[x0, x1, x2],
+                         [z1 * x2 - z2 * x1, z2 * x0 - z0 * x2, z0 * x1 - z1 * x0],
+                         [z0, z1, z2]])
 
     def _rotations(self, up: Array, yaws: Array) -> Array:
         """Object -> left rectified rotations (K, 3, 3) with local z = ``up``."""

@@ -21,13 +21,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ts_tracker.bottle_prior import BottleModel, BottlePrior
-from ts_tracker.camera_model import StereoRig
+from ts_tracker.camera_model import PinholeCamera, StereoRig
 from ts_tracker.errors import ConfigError, ImageError
 from ts_tracker.geometry import axis_to_quaternion
 from ts_tracker.head_kinematics import DEFAULT_GEOMETRY, HeadGeometry, camera_poses
-from ts_tracker.segmentation import ObjectColour, SegmentationConfig, ViewSegmenter
+from ts_tracker.segmentation import (
+    ObjectColour,
+    SegmentationConfig,
+    ViewDetections,
+    ViewSegmenter,
+)
 from ts_tracker.shape_prior import ShapeModel, ShapePrior
-from ts_tracker.stereo import StereoConfig, StereoMatcher, rectify_blobs
+from ts_tracker.stereo import RectifiedBlob, StereoConfig, StereoMatcher, rectify_blobs
 
 Array = NDArray[np.float64]
 
@@ -172,6 +177,11 @@ class StereoTracker:
         R_world_rect = T_world_left[:3, :3] @ self._R_optical_rect
         objects: dict[str, ObjectPose] = {}
         missing: dict[str, str] = {}
+        # the blobs of the objects seen in both views, each view rectified in one call
+        seen = [o.name for o in self.config.objects
+                if views_left.blobs.get(o.name) and views_right.blobs.get(o.name)]
+        rectified_left = _rectified(self.rig.left, views_left, seen)
+        rectified_right = _rectified(self.rig.right, views_right, seen)
         for obj in self.config.objects:
             bl = views_left.blobs.get(obj.name, [])
             br = views_right.blobs.get(obj.name, [])
@@ -189,7 +199,7 @@ class StereoTracker:
                 missing[obj.name] = f'{reason} in {side}'
                 continue
             measurement = self._matcher.match(
-                rectify_blobs(self.rig.left, bl), rectify_blobs(self.rig.right, br),
+                rectified_left[obj.name], rectified_right[obj.name],
                 obj.min_elongation, self._priors.get(obj.name), R_world_rect[2],
             )
             if measurement is None:
@@ -209,6 +219,15 @@ class StereoTracker:
             self._last_axis[obj.name] = axis
             objects[obj.name] = ObjectPose(position, axis, axis_to_quaternion(axis), measured)
         return FrameResult(stamp, objects, missing)
+
+
+def _rectified(camera: PinholeCamera, views: ViewDetections, names: Sequence[str]
+               ) -> dict[str, list[RectifiedBlob]]:
+    """:func:`~ts_tracker.stereo.rectify_blobs` of the blobs of the objects ``names`` of one
+    view, in one call (each point is rectified on its own: the same as one call per object)."""
+    blobs = [b for name in names for b in views.blobs[name]]
+    rectified = iter(rectify_blobs(camera, blobs))
+    return {name: [next(rectified) for _ in views.blobs[name]] for name in names}
 
 
 def config_with_objects(config: TrackerConfig, objects: Sequence[ObjectColour]) -> TrackerConfig:
