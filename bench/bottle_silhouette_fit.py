@@ -5,7 +5,8 @@ prints, never asserts)
     .venv/bin/python bench/bottle_silhouette_fit.py BAG [--params PARAMS]
     PARAMS: default src/ts_tracker/config/objects/pour.yaml
     options: --free {pose,depth} (5 DOF, or only the centre's depth and the axis' elevation),
-    --no-mirror (one start), --no-edge (edge profile fixed at the blurred coverage),
+    --mirror (also restart from the mirrored elevation), --no-scan (no restart from the
+    elevation scan), --no-edge (edge profile fixed at the blurred coverage),
     --band PX (compare only pixels within PX of the start silhouette's boundary), --no-truth
     (BAG: skip the fit started from the truth)
 
@@ -193,7 +194,8 @@ def main() -> int:
     parser.add_argument('--renders', choices=('plain', 'noise', 'jpeg'), default=None)
     parser.add_argument('--poses', type=int, default=40)
     parser.add_argument('--free', choices=('pose', 'depth'), default='pose')
-    parser.add_argument('--no-mirror', action='store_true')
+    parser.add_argument('--mirror', action='store_true')
+    parser.add_argument('--no-scan', action='store_true')
     parser.add_argument('--no-edge', action='store_true')
     parser.add_argument('--band', type=float, default=4.0)
     parser.add_argument('--no-truth', action='store_true')
@@ -208,7 +210,8 @@ def main() -> int:
     if not any(o.name == 'green' and o.shape == 'bottle' for o in config.objects):
         sys.stderr.write(f'bottle_silhouette_fit: {args.params} has no green bottle\n')
         return 2
-    fit_config = SilhouetteFitConfig(free=args.free, mirrored=not args.no_mirror,
+    fit_config = SilhouetteFitConfig(free=args.free, mirrored=args.mirror,
+                                     scan_step_deg=0.0 if args.no_scan else 3.0,
                                      fit_edge=not args.no_edge, band_px=args.band)
     harness = Harness(StereoRig.default(), config, fit_config,
                       truth_start=args.renders is not None or not args.no_truth)

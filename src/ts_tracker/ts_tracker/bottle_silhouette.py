@@ -27,9 +27,11 @@ centre (3) and the axis (2: the tilt in depth, i.e. the elevation towards the ca
 turn in the image plane) from a start pose, or only the centre's depth along the line of sight
 and the elevation (``free='depth'``). Which end is the neck is decided by the lower cost of
 the two orientations at the start. The cost is flat within a few degrees of the plane across
-the line of sight (an end cap's rim looks the same tilted either way) and a start there can end
-in a local minimum, so the fit also starts from the least-cost elevation of a grid scan (the
-other parameters at the start) and keeps the better result.
+the line of sight (an end cap's rim looks the same tilted either way) and a fit can stop in a
+local minimum (a wrong depth of the centre and a wrong elevation can make one valley), so after
+the first fit the elevation is scanned on a grid twice, at the start's centre with the
+blurred-coverage edge and at the fitted centre and edge, the fit restarted from each least-cost
+elevation that is new, and the best result kept.
 No ROS; numpy, scipy and OpenCV.
 """
 
@@ -261,24 +263,32 @@ class BottleSilhouette:
         sight = centre / np.linalg.norm(centre)
         costs = [self._cost(pixels, observed, centre, a) for a in (axis, -axis)]
         axis = axis if costs[0] <= costs[1] else -axis
-        starts = [axis]
+        first = self._fit_from(pixels, observed, centre, axis, sight)
+        fits, evaluations = [first], 2 + first.evaluations
+        # the cost is flat in the elevation near the plane across the line of sight, so the fit
+        # can stop in a local minimum there: restart from the least-cost elevation of a scan at
+        # the fitted centre and edge (and from the mirrored elevation), keep the best
+        # at the start's centre with the blurred-coverage edge, and at the fitted centre and
+        # edge (a wrong depth of the centre and a wrong elevation can make one valley)
+        starts: list[tuple[Array, Array]] = []
         if self.config.mirrored:
-            starts.append(axis - 2.0 * float(axis @ sight) * sight)
-        evaluations = 2
+            starts.append((first.centre, first.axis - 2.0 * float(first.axis @ sight) * sight))
         if self.config.scan_step_deg > 0.0:
-            scanned, count = self._scan(pixels, observed, centre, axis, sight)
-            evaluations += count
-            if _angle_deg(scanned, axis) > 0.5 * self.config.scan_step_deg:
-                starts.append(scanned)
-        fits = [self._fit_from(pixels, observed, centre, s / np.linalg.norm(s), sight)
-                for s in starts]
+            for c, edge in ((centre, (0.0, self._sigma)), (first.centre, first.edge)):
+                scanned, count = self._scan(pixels, observed, c, first.axis, sight, edge)
+                evaluations += count
+                if all(_angle_deg(scanned, a) > 0.5 * self.config.scan_step_deg
+                       for a in [first.axis] + [s[1] for s in starts]):
+                    starts.append((c, scanned))
+        for c, a in starts:
+            fits.append(self._fit_from(pixels, observed, c, a / np.linalg.norm(a), sight))
+            evaluations += fits[-1].evaluations
         best = min(fits, key=lambda f: f.cost)
-        return SilhouetteFit(best.centre, best.axis, best.cost, min(costs),
-                             evaluations + sum(f.evaluations for f in fits), best.gains,
-                             best.edge)
+        return SilhouetteFit(best.centre, best.axis, best.cost, min(costs), evaluations,
+                             best.gains, best.edge)
 
     def _scan(self, pixels: list[Array], observed: list[Array], centre: Array, axis: Array,
-              sight: Array) -> tuple[Array, int]:
+              sight: Array, edge: tuple[float, float]) -> tuple[Array, int]:
         """The axis of least cost on a grid of elevations (towards the camera) within
         ``scan_range_deg`` of the plane across the line of sight, the axis' turn in that plane
         kept; and the number of cost evaluations."""
@@ -290,7 +300,7 @@ class BottleSilhouette:
         limit, step = self.config.scan_range_deg, self.config.scan_step_deg
         grid = np.radians(np.arange(-limit, limit + 0.5 * step, step))
         candidates = [math.cos(e) * flat + math.sin(e) * sight for e in grid]
-        costs = [self._cost(pixels, observed, centre, a) for a in candidates]
+        costs = [self._cost(pixels, observed, centre, a, edge) for a in candidates]
         return candidates[int(np.argmin(costs))], len(candidates)
 
     def _samples(self, observations: Sequence[ViewObservation], centre: Array, axis: Array
