@@ -11,7 +11,7 @@ tracker:
     saliency: {window_s: 0.6, time_constant_s: 0.2, detrend: true, position_weight: 10000.0,
       orientation_weight: 10.0, min_saliency: 0.5, hysteresis_margin: 0.7, hold_time_constant_s: 3.0,
       lost_timeout_s: 2.0, min_samples: 4, max_speed_mps: 1.5,
-      rest_jump_m: 0.03, rest_speed_mps: 0.05}
+      rest_jump_m: 0.03, rest_speed_mps: 0.05, jump_ratio: 4.0}
     head:
       base_position: [-1.0, 0.0, 1.2]
       base_yaw: 0.0

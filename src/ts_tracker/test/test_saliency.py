@@ -120,3 +120,47 @@ def test_an_object_re_placed_between_demonstrations_does_not_become_salient() ->
                    'red': ((1, 0, 0.8), lambda t: shake(t, 1.2, 0.03))}, 3.0)
     assert all(s != 'blue' for _, s in history)
     assert first_time(history, 'red', 1.2) - 1.2 <= 0.5
+
+
+def _settling_then_replaced(t: float) -> np.ndarray:
+    """Put down (sinking 12 cm/s until t = 1.0, as ts_sim's teacher ends a demonstration), then
+    re-placed 8 cm aside between two frames at t = 1.0 (1.2 m/s over one 15 Hz frame, slower
+    than ``max_speed_mps``), then at rest."""
+    if t < 1.0:
+        return np.array([0.0, 0.0, 0.12 * (1.0 - t)])
+    return np.array([0.065, 0.045, 0.0])
+
+
+@pytest.mark.parametrize('jump_ratio, spike', [(4.0, False), (1e9, True)])
+def test_a_re_placement_while_still_settling_restarts_the_window(jump_ratio: float,
+                                                                 spike: bool) -> None:
+    # 15 Hz as the bags, so that the re-placement is one 8 cm step
+    estimator = SaliencyEstimator(SaliencyConfig(jump_ratio=jump_ratio))
+    peak = 0.0
+    for k in range(30):
+        t = k / 15.0
+        state = estimator.update(t, {'green': (np.array([1.0, 0.2, 0.8])
+                                               + _settling_then_replaced(t), Z)})
+        if t >= 1.0:
+            peak = max(peak, state.saliency['green'])
+    # with the step-ratio rule the jump is no movement; without it, it looks like a strong shake
+    assert (peak > 1.0) == spike
+    assert peak < 0.1 or spike
+
+
+def test_a_re_placed_salient_object_drops_its_held_saliency() -> None:
+    # red shaken hard (held saliency high), then re-placed at t = 2.0; green's milder shake at
+    # t = 2.3 wins at once although it is far below (1 + margin) x red's held saliency
+    def red(t: float) -> np.ndarray:
+        return shake(t, 0.2, 0.05) + (np.array([0.0, 0.1, 0.0]) if t >= 2.0 else np.zeros(3))
+
+    def green(t: float) -> np.ndarray:
+        return shake(t, 2.3, 0.025)
+
+    history = run({'red': ((1, 0, 0.8), red), 'green': ((1, 0.3, 0.8), green)}, 3.5)
+    assert first_time(history, 'red', 0.0) < 1.0
+    assert first_time(history, 'green', 2.3) - 2.3 <= 0.5
+    # the same without the re-placement: red's held saliency keeps green out
+    unmoved = run({'red': ((1, 0, 0.8), lambda t: shake(t, 0.2, 0.05)),
+                   'green': ((1, 0.3, 0.8), green)}, 3.5)
+    assert all(s == 'red' for t, s in unmoved if t > 1.0)

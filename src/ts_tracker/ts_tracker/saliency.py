@@ -17,8 +17,10 @@ once and decays with ``hold_time_constant_s``; another object takes over only wh
 exceeds ``(1 + hysteresis_margin)`` times that held value (and ``min_saliency``). So two objects
 shaken alternately with similar strength do not make the gaze jump, while a clearly stronger
 shake wins at once. An object unseen for ``lost_timeout_s`` loses its salience. A position jump
-faster than ``max_speed_mps``, or larger than ``rest_jump_m`` straight out of rest (an object
-re-placed, or a tracking switch), restarts its window.
+faster than ``max_speed_mps``, or larger than ``rest_jump_m`` straight out of rest or
+``jump_ratio`` times the largest step of the last 0.25 s (an object re-placed, also while it
+was still settling from being put down, or a tracking switch), restarts its window; a re-placed
+salient object also drops its held saliency.
 """
 
 from __future__ import annotations
@@ -51,6 +53,7 @@ class SaliencyConfig:
     max_speed_mps: float = 1.5
     rest_jump_m: float = 0.03
     rest_speed_mps: float = 0.05
+    jump_ratio: float = 4.0
 
     def __post_init__(self) -> None:
         if self.window_s <= 0.0 or self.time_constant_s <= 0.0 or self.hold_time_constant_s <= 0:
@@ -61,6 +64,8 @@ class SaliencyConfig:
             raise ConfigError('position_weight and orientation_weight must be >= 0')
         if self.min_samples < 2:
             raise ConfigError(f'min_samples must be >= 2, got {self.min_samples}')
+        if not self.jump_ratio > 1.0:
+            raise ConfigError(f'jump_ratio must be > 1, got {self.jump_ratio}')
 
 
 @dataclass(frozen=True)
@@ -128,6 +133,10 @@ class SaliencyEstimator:
             history = self._history.setdefault(name, deque())
             if history and self._replaced(history, stamp, np.asarray(position, float)):
                 history.clear()  # re-placed or re-identified: not a movement
+                if name == self._salient:
+                    # what it is held salient for happened somewhere else: a new
+                    # demonstration starts, the next shake need not beat the last one
+                    self._held = 0.0
             history.append((float(stamp), np.asarray(position, float),
                             None if axis is None else np.asarray(axis, float)))
             self._last_seen[name] = float(stamp)
@@ -162,8 +171,11 @@ class SaliencyEstimator:
     def _replaced(self, history: deque[tuple[float, Array, Array | None]], stamp: float,
                   position: Array) -> bool:
         """A jump faster than ``max_speed_mps``, or of more than ``rest_jump_m`` straight out of
-        rest (the last samples slower than ``rest_speed_mps``): the object was put somewhere
-        else (between demonstrations) or the track switched, it did not move there."""
+        rest (the last samples slower than ``rest_speed_mps``) or out of steps ``jump_ratio``
+        times smaller (an object still settling after being put down, then re-placed between
+        two frames: 8 cm in one frame after steps of 9 mm is 1.2 m/s, as fast as a shake): the
+        object was put somewhere else (between demonstrations) or the track switched, it did not
+        move there. A shake's steps change gradually from frame to frame."""
         c = self.config
         t_last, p_last, _ = history[-1]
         jump = float(np.linalg.norm(position - p_last))
@@ -177,7 +189,11 @@ class SaliencyEstimator:
             k -= 1
         t_old, p_old, _ = history[k]
         speed = float(np.linalg.norm(p_last - p_old)) / max(t_last - t_old, 1e-3)
-        return speed < c.rest_speed_mps
+        if speed < c.rest_speed_mps:
+            return True
+        recent = np.array([h[1] for h in list(history)[k:]])
+        largest_step = float(np.linalg.norm(np.diff(recent, axis=0), axis=1).max())
+        return jump > c.jump_ratio * largest_step
 
     def _apply_hysteresis(self, stamp: float, saliency: dict[str, float]) -> bool:
         c = self.config
