@@ -13,11 +13,12 @@
    ``config/objects/pour.yaml``); then also with the matted edge coverage
    (``segmentation.linear_edges: true``), as the scene object files have it since 2026-12-15.
    ``--configs`` picks some of the four (``defaults priors bottle linear``).
-2. ``--ab OLD_SRC``: the same core benchmark, alternately with the ts_tracker package of another
-   checkout (``OLD_SRC``, e.g. ``/tmp/trk_old/src/ts_tracker`` of ``git worktree add
-   /tmp/trk_old <commit>``, put first on ``PYTHONPATH`` of a subprocess) and with this one,
-   ``--rounds`` times each (old, new, old, new, ...); prints each run's CPU medians and the
-   table of both (the machine's load changes, so only runs side by side compare).
+2. ``--ab OLD_SRC``: the same core benchmark with the ts_tracker package of another checkout
+   (``OLD_SRC``, e.g. ``/tmp/trk_old/src/ts_tracker`` of ``git worktree add /tmp/trk_old
+   <commit>``, put first on ``PYTHONPATH`` of a worker process) against this one: per
+   configuration and round both workers track ``--pairs`` pairs in alternating blocks of 20
+   (the machine's load changes within seconds, so only interleaved runs compare); prints the
+   CPU medians of ``--rounds`` rounds.
 3. ``--node BAG``: replays BAG with ``bag_play --rate RATE`` into a running ``tracker`` node
    (private ROS domain, loopback) and counts the ``/tracker/objects`` messages against the
    stereo pairs played (a 15 Hz bag at rate 2.0 is a 30 Hz stream).
@@ -150,33 +151,71 @@ def bench_core(pairs: int, name: str, quiet: bool = False) -> dict[str, float]:
     return figures
 
 
-def bench_ab(old_src: Path, pairs: int, rounds: int, configs: list[str]) -> None:
-    """Alternating subprocess runs of the core benchmark with the ts_tracker package in
-    ``old_src`` first on the path ("old") and with the installed one ("new")."""
+def _worker(name: str) -> None:
+    """``--worker``: the benchmark pair tracked in configuration ``name``, ``N`` pairs for each
+    line ``N`` read from stdin; prints each block's CPU times (ms) as a JSON list."""
+    cv2.setNumThreads(1)
+    jpeg_left, jpeg_right, info = render_four_objects()
+    left = cv2.imdecode(jpeg_left, cv2.IMREAD_COLOR)
+    right = cv2.imdecode(jpeg_right, cv2.IMREAD_COLOR)
+    tracker = StereoTracker(StereoRig.default(), tracker_config(name))
+    for _ in range(20):  # warm-up
+        tracker.process(0.0, left, right, info['pan'], info['tilt'])
+    print('ready', flush=True)
+    for line in sys.stdin:
+        cpu = []
+        for _ in range(int(line)):
+            c = time.thread_time()
+            tracker.process(0.0, left, right, info['pan'], info['tilt'])
+            cpu.append(1e3 * (time.thread_time() - c))
+        print(json.dumps(cpu), flush=True)
+
+
+def bench_ab(old_src: Path, pairs: int, rounds: int, configs: list[str], block: int = 20
+             ) -> None:
+    """Per configuration and round, a worker process with the ts_tracker package in
+    ``old_src`` first on the path ("old") and one with the installed package ("new") track
+    ``pairs`` pairs each in alternating blocks of ``block`` pairs (a change of the machine's
+    load hits both alike); prints the CPU medians."""
     if not (old_src / 'ts_tracker' / 'tracker.py').is_file():
         sys.stderr.write(f'bench_tracker: {old_src} holds no ts_tracker package\n')
         raise SystemExit(2)
-    results: dict[str, list[dict[str, dict[str, float]]]] = {'old': [], 'new': []}
+    medians: dict[str, dict[str, list[float]]] = {c: {'old': [], 'new': []} for c in configs}
     for r in range(rounds):
-        for label in ('old', 'new'):
-            env = dict(os.environ)
-            if label == 'old':
-                env['PYTHONPATH'] = os.pathsep.join(
-                    p for p in (str(old_src), env.get('PYTHONPATH', '')) if p)
-            out = subprocess.run(
-                [sys.executable, __file__, '--pairs', str(pairs), '--json', '--configs',
-                 *configs], env=env, check=True, capture_output=True, text=True).stdout
-            figures = json.loads(out.strip().splitlines()[-1])
-            results[label].append(figures)
-            cells = ', '.join(f'{c} {figures[c]["cpu_median"]:.2f}' for c in configs)
-            print(f'round {r + 1} {label}: CPU medians (ms) {cells}; JPEG decode '
-                  f'{figures[configs[0]]["decode"]:.2f} ms, load '
-                  f'{figures[configs[0]]["load"]:.1f}', flush=True)
+        for c in configs:
+            workers = {}
+            for label in ('old', 'new'):
+                env = dict(os.environ)
+                if label == 'old':
+                    env['PYTHONPATH'] = os.pathsep.join(
+                        p for p in (str(old_src), env.get('PYTHONPATH', '')) if p)
+                workers[label] = subprocess.Popen(
+                    [sys.executable, __file__, '--worker', c], env=env, text=True,
+                    stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+            times: dict[str, list[float]] = {'old': [], 'new': []}
+            try:
+                for worker in workers.values():
+                    if worker.stdout.readline().strip() != 'ready':
+                        raise SystemExit(f'bench_tracker: a {c} worker did not start')
+                for _ in range(max(pairs // block, 1)):
+                    for label, worker in workers.items():
+                        worker.stdin.write(f'{block}\n')
+                        worker.stdin.flush()
+                        times[label] += json.loads(worker.stdout.readline())
+            finally:
+                for worker in workers.values():
+                    worker.stdin.close()
+                    worker.wait()
+            for label in ('old', 'new'):
+                medians[c][label].append(float(np.median(times[label])))
+            print(f'round {r + 1}, {CONFIGS[c]}: CPU median old {medians[c]["old"][-1]:.2f} ms, '
+                  f'new {medians[c]["new"][-1]:.2f} ms (load average {os.getloadavg()[0]:.1f})',
+                  flush=True)
     print(f'\n| configuration | CPU median, {old_src} | CPU median, this checkout |')
     print('|---|---|---|')
     for c in configs:
-        old = ' / '.join(f'{run[c]["cpu_median"]:.2f}' for run in results['old'])
-        new = ' / '.join(f'{run[c]["cpu_median"]:.2f}' for run in results['new'])
+        old = ' / '.join(f'{m:.2f}' for m in medians[c]['old'])
+        new = ' / '.join(f'{m:.2f}' for m in medians[c]['new'])
         print(f'| {CONFIGS[c]} | {old} ms | {new} ms |')
 
 
@@ -233,7 +272,12 @@ def main() -> int:
                         help='ts_tracker source folder of another checkout to compare with')
     parser.add_argument('--rounds', type=int, default=3)
     parser.add_argument('--json', action='store_true', help='print only the figures as JSON')
+    parser.add_argument('--worker', choices=list(CONFIGS), default=None,
+                        help='(used by --ab) track blocks of pairs read from stdin')
     args = parser.parse_args()
+    if args.worker is not None:
+        _worker(args.worker)
+        return 0
     if args.ab is not None:
         bench_ab(args.ab, args.pairs, args.rounds, args.configs)
         return 0

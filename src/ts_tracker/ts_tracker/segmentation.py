@@ -239,15 +239,15 @@ def blob_from_mask(mask: NDArray, offset: tuple[int, int]) -> Blob | None:
         return None
     cu = m['m10'] / area + offset[0]
     cv = m['m01'] / area + offset[1]
-    cov = np.array([[m['mu20'], m['mu11']], [m['mu11'], m['mu02']]]) / area
+    a, b, c = m['mu20'] / area, m['mu11'] / area, m['mu02'] / area
+    cov = np.array([[a, b], [b, c]])
     # closed-form eigen-decomposition of the symmetric 2x2 covariance
-    a, b, c = cov[0, 0], cov[0, 1], cov[1, 1]
     half_trace, root = 0.5 * (a + c), math.hypot(0.5 * (a - c), b)
     lam_major, lam_minor = max(half_trace + root, 1e-12), max(half_trace - root, 1e-12)
     theta = 0.5 * math.atan2(2.0 * b, a - c)
-    axis = np.array([math.cos(theta), math.sin(theta)])
-    if axis[1] > 0 or (axis[1] == 0 and axis[0] < 0):  # canonical sign: pointing up in the image
-        axis = -axis
+    a0, a1 = math.cos(theta), math.sin(theta)
+    if a1 > 0 or (a1 == 0 and a0 < 0):  # canonical sign: pointing up in the image
+        a0, a1 = -a0, -a1
     # the mask's pixels (weight >= 0.5) reach furthest along the axis, and span their bounding
     # box, at the first or the last pixel of a row (the offset along the axis is linear in u)
     inside = mask != 0 if binary else mask >= 0.5
@@ -256,15 +256,14 @@ def blob_from_mask(mask: NDArray, offset: tuple[int, int]) -> Blob | None:
         return None
     first = inside.argmax(axis=1)[ys]
     last = (inside.shape[1] - 1) - inside[:, ::-1].argmax(axis=1)[ys]
-    along = ((np.stack([first, last]) + (offset[0] - cu)) * axis[0]
-             + (ys + (offset[1] - cv)) * axis[1])
+    along = (np.stack([first, last]) + (offset[0] - cu)) * a0 + (ys + (offset[1] - cv)) * a1
     u_min, u_max = int(first.min()), int(last.max())
     bbox = (u_min + offset[0], int(ys[0]) + offset[1], u_max - u_min + 1, int(ys[-1] - ys[0] + 1))
     return Blob(
         centroid=np.array([cu, cv]),
         area=float(area),
         covariance=cov,
-        axis=axis,
+        axis=np.array([a0, a1]),
         elongation=float(math.sqrt(lam_major / lam_minor)),
         major_std=float(math.sqrt(lam_major)),
         minor_std=float(math.sqrt(lam_minor)),
