@@ -21,7 +21,8 @@
    CPU medians of ``--rounds`` rounds.
 3. ``--node BAG``: replays BAG with ``bag_play --rate RATE`` into a running ``tracker`` node
    (private ROS domain, loopback) and counts the ``/tracker/objects`` messages against the
-   stereo pairs played (a 15 Hz bag at rate 2.0 is a 30 Hz stream).
+   stereo pairs played (a 15 Hz bag at rate 2.0 is a 30 Hz stream); ``--node-params FILE``
+   gives the node a parameter file (``src/ts_tracker/config/objects/<scene>.yaml``).
 """
 
 from __future__ import annotations
@@ -219,7 +220,7 @@ def bench_ab(old_src: Path, pairs: int, rounds: int, configs: list[str], block: 
         print(f'| {CONFIGS[c]} | {old} ms | {new} ms |')
 
 
-def bench_node(bag: Path, rate: float) -> None:
+def bench_node(bag: Path, rate: float, params: Path | None = None) -> None:
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from visualization_msgs.msg import MarkerArray
@@ -242,7 +243,8 @@ def bench_node(bag: Path, rate: float) -> None:
     executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
     executor.add_node(node)
     try:
-        graph.start('tracker', 'tracker')
+        graph.start('tracker', 'tracker',
+                    *(('--ros-args', '--params-file', str(params)) if params else ()))
         graph.wait_log('tracker', 'tracker ready', timeout=30)
         play = graph.start('play', 'bag_play', str(bag), '--rate', str(rate),
                            '--wait-for-subscribers', '/stereo/left/image_raw/compressed',
@@ -256,7 +258,8 @@ def bench_node(bag: Path, rate: float) -> None:
         graph.stop_all()
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
-    print(f'node: {bag} played at {rate:g}x ({pairs / duration * rate:.1f} stereo pairs/s): '
+    print(f'node ({params or "built-in defaults"}): {bag} played at {rate:g}x '
+          f'({pairs / duration * rate:.1f} stereo pairs/s): '
           f'{len(received)} of {pairs} pairs published on /tracker/objects '
           f'({pairs - len(received)} dropped)')
     print(play.log().strip().splitlines()[-1] if play.log().strip() else '')
@@ -267,6 +270,8 @@ def main() -> int:
     parser.add_argument('--pairs', type=int, default=300)
     parser.add_argument('--node', type=Path, default=None, help='bag to replay into the node')
     parser.add_argument('--rate', type=float, default=2.0)
+    parser.add_argument('--node-params', type=Path, default=None,
+                        help='parameter file for the node (e.g. config/objects/<scene>.yaml)')
     parser.add_argument('--configs', nargs='+', choices=list(CONFIGS), default=list(CONFIGS))
     parser.add_argument('--ab', type=Path, default=None,
                         help='ts_tracker source folder of another checkout to compare with')
@@ -287,7 +292,7 @@ def main() -> int:
     for name in args.configs:
         bench_core(args.pairs, name)
     if args.node:
-        bench_node(args.node, args.rate)
+        bench_node(args.node, args.rate, args.node_params)
     return 0
 
 
