@@ -367,10 +367,11 @@ class ViewSegmenter:
         ramp = self.config.edge_ramp
         if ramp > 0.0:
             weights = soft_membership(hsv, obj.hsv_ranges, ramp, self.config.hue_ramp)
-            weights[support == 0] = 0.0
+            # zero outside the support (a masked AND: faster than numpy's masked assignment)
+            weights = cv2.bitwise_and(weights, weights, mask=support)
             if self.config.linear_edges:
                 weights = linear_coverage(image_bgr[v0:v1, u0:u1], weights)
-                weights[support == 0] = 0.0
+                weights = cv2.bitwise_and(weights, weights, mask=support)
             return blob_from_mask(weights, (u0, v0))
         fine = cv2.bitwise_and(threshold(hsv, obj.hsv_ranges), support)
         if self.config.fill_holes:
@@ -378,6 +379,6 @@ class ViewSegmenter:
             cv2.drawContours(fine, outlines, -1, 255, thickness=cv2.FILLED)
         if self.config.linear_edges:
             weights = linear_coverage(image_bgr[v0:v1, u0:u1], fine.astype(np.float32) / 255.0)
-            weights[support == 0] = 0.0
+            weights = cv2.bitwise_and(weights, weights, mask=support)
             return blob_from_mask(weights, (u0, v0))
         return blob_from_mask(fine, (u0, v0))

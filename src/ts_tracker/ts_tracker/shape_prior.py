@@ -236,9 +236,10 @@ class ShapePrior:
         # a triangle's first moments are area * sum / 3, its second ones area * (sum of
         # squares + sum^2) / 12 (for u v: sum of products + sum_u sum_v)
         squares = (first[:3, None] * first[None, :3]).reshape(9, k, n)
-        weighted = np.einsum('vkt,ckt->vck', w, np.concatenate([first, squares]))
-        moments = weighted[_VIEWS, _LINEAR_ROWS]  # (2, 5, K)
-        moments[:, 2:] += weighted[_VIEWS, _SQUARED_ROWS]
+        weighted = np.matmul(np.concatenate([first, squares]).transpose(1, 0, 2),
+                             w.transpose(1, 2, 0))  # (K, 21, 2): sum over the triangles
+        moments = weighted[:, _LINEAR_ROWS, _VIEWS].transpose(1, 2, 0)  # (2, 5, K)
+        moments[:, 2:] += weighted[:, _SQUARED_ROWS, _VIEWS].transpose(1, 2, 0)
         area = np.maximum(w.sum(-1), 1e-9)
         mu = moments[:, 0] / (3.0 * area)
         mv = moments[:, 1] / (3.0 * area)
