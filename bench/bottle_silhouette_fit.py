@@ -8,7 +8,10 @@ prints, never asserts)
     --mirror (also restart from the mirrored elevation), --no-scan (no restart from the
     elevation scan), --no-edge (edge profile fixed at the blurred coverage),
     --band PX (compare only pixels within PX of the start silhouette's boundary), --no-truth
-    (BAG: skip the fit started from the truth)
+    (BAG: skip the fit started from the truth), --observation matted (the soft membership's
+    edge band matted into a coverage estimate, ts_tracker.matting.linear_coverage; default soft:
+    the soft membership with the object file's edge_ramp and hue_ramp), --min-tilt DEG (fit
+    only frames tilted at least DEG from upright)
 
 ``--renders``: 40 isolated green bottles tipped 60-88 deg about world x, rendered by ts_sim as in
 ``bench/bottle_budget.py`` (plain: uniform room, no noise, no JPEG; noise: cluttered room and
@@ -62,18 +65,22 @@ class Harness:
     """The tracker's estimate and the silhouette fits of one frame, against the truth."""
 
     def __init__(self, rig: StereoRig, config, fit_config: SilhouetteFitConfig,
-                 truth_start: bool) -> None:
+                 truth_start: bool, linear: bool = False) -> None:
         self.rig = rig
         self.config = config
         self.green = next(o for o in config.objects if o.name == 'green')
         model = BottleModel(self.green.size_m[0], self.green.size_m[2], self.green.profile)
         self.fitter = BottleSilhouette(model, rig, fit_config)
         self.truth_start = truth_start
+        self.linear = linear
+        self.min_tilt = 0.0
         self.rows: list[dict[str, float]] = []
 
     def frame(self, left: np.ndarray, right: np.ndarray, pan: float, tilt: float,
               estimate, position: np.ndarray, axis_world: np.ndarray) -> None:
         """``estimate``: the tracker's ObjectPose of the bottle (world); the truth in world."""
+        if math.degrees(math.acos(min(1.0, abs(float(axis_world[2]))))) < self.min_tilt:
+            return
         T = camera_poses(pan, tilt, self.config.geometry)['camera_left']
         R = T[:3, :3] @ self.rig.left.R.T  # left rectified -> world
         centre = R.T @ (position - T[:3, 3])
@@ -89,7 +96,8 @@ class Harness:
             starts.append(('truth', centre, axis))
         for label, c0, a0 in starts:
             boxes = [self.fitter.box(view, c0, a0) for view in (0, 1)]
-            obs = [observe(image, box, self.green.hsv_ranges, seg.edge_ramp, seg.hue_ramp)
+            obs = [observe(image, box, self.green.hsv_ranges, seg.edge_ramp, seg.hue_ramp,
+                           self.linear)
                    for image, box in zip((left, right), boxes, strict=True)]
             t0 = time.process_time()
             fit = self.fitter.fit(obs, c0, a0)
@@ -199,6 +207,8 @@ def main() -> int:
     parser.add_argument('--no-edge', action='store_true')
     parser.add_argument('--band', type=float, default=4.0)
     parser.add_argument('--no-truth', action='store_true')
+    parser.add_argument('--observation', choices=('soft', 'matted'), default='soft')
+    parser.add_argument('--min-tilt', type=float, default=0.0)
     args = parser.parse_args()
     if (args.bag is None) == (args.renders is None):
         sys.stderr.write('bottle_silhouette_fit: give a BAG or --renders MODE\n')
@@ -214,8 +224,10 @@ def main() -> int:
                                      scan_step_deg=0.0 if args.no_scan else 3.0,
                                      fit_edge=not args.no_edge, band_px=args.band)
     harness = Harness(StereoRig.default(), config, fit_config,
-                      truth_start=args.renders is not None or not args.no_truth)
-    print(f'silhouette fit: {fit_config}')
+                      truth_start=args.renders is not None or not args.no_truth,
+                      linear=args.observation == 'matted')
+    harness.min_tilt = args.min_tilt
+    print(f'silhouette fit: {fit_config}; observation {args.observation}')
     if args.renders is not None:
         run_renders(args.renders, args.poses, harness)
     else:

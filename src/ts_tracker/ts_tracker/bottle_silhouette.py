@@ -29,9 +29,9 @@ and the elevation (``free='depth'``). Which end is the neck is decided by the lo
 the two orientations at the start. The cost is flat within a few degrees of the plane across
 the line of sight (an end cap's rim looks the same tilted either way) and a fit can stop in a
 local minimum (a wrong depth of the centre and a wrong elevation can make one valley), so after
-the first fit the elevation is scanned on a grid twice, at the start's centre with the
-blurred-coverage edge and at the fitted centre and edge, the fit restarted from each least-cost
-elevation that is new, and the best result kept.
+the first fit the cost is profiled over a grid of elevations (the centre's depth and the edge
+shift fitted at each), the fit restarted from the profile's two lowest minima that are new, and
+the best result kept.
 No ROS; numpy, scipy and OpenCV.
 """
 
@@ -50,6 +50,7 @@ from scipy.special import ndtr
 from ts_tracker.bottle_prior import BottleModel
 from ts_tracker.camera_model import PinholeCamera, StereoRig
 from ts_tracker.errors import ConfigError
+from ts_tracker.matting import linear_coverage
 from ts_tracker.segmentation import HsvRange, soft_membership
 
 Array = NDArray[np.float64]
@@ -69,8 +70,9 @@ class SilhouetteFitConfig:
     compared; 0: the whole box), ``free`` ``pose`` (centre and axis, 5 DOF) or ``depth`` (depth
     of the centre along the line of sight and the axis' elevation, 2 DOF), ``max_evaluations``
     of the cost per start, ``mirrored`` (also start from the mirrored elevation),
-    ``scan_step_deg`` (> 0: also start from the least-cost elevation on a grid of that step
-    within ``scan_range_deg`` of the plane across the line of sight), ``fit_edge``
+    ``scan_step_deg`` (> 0: also restart from the two lowest minima of the cost profiled on a
+    grid of elevations of that step within ``scan_range_deg`` of the plane across the line of
+    sight), ``fit_edge``
     (also fit the edge profile's shift and width, shared by both views: the soft membership is
     a steeper function of the coverage than linear, crossing 0.5 where the coverage is
     0.34-0.56 depending on the background)."""
@@ -84,7 +86,7 @@ class SilhouetteFitConfig:
     mirrored: bool = False
     fit_edge: bool = True
     scan_step_deg: float = 3.0
-    scan_range_deg: float = 36.0
+    scan_range_deg: float = 30.0
 
     def __post_init__(self) -> None:
         if self.rim_points < 8:
@@ -130,11 +132,17 @@ def _angle_deg(u: Array, v: Array) -> float:
 
 
 def observe(image_bgr: NDArray[np.uint8], box: Box, hsv_ranges: Sequence[HsvRange],
-            edge_ramp: float, hue_ramp: float) -> ViewObservation:
-    """The soft membership (as the tracker's segmentation weighs pixels) of ``box``."""
+            edge_ramp: float, hue_ramp: float, linear_edges: bool = False) -> ViewObservation:
+    """The soft membership (as the tracker's segmentation weighs pixels) of ``box``; with
+    ``linear_edges`` its edge band matted into a coverage estimate
+    (:func:`ts_tracker.matting.linear_coverage`, as ``segmentation.linear_edges`` does)."""
     u0, v0, u1, v1 = box
-    hsv = cv2.cvtColor(image_bgr[v0:v1, u0:u1], cv2.COLOR_BGR2HSV)
-    return ViewObservation(soft_membership(hsv, hsv_ranges, edge_ramp, hue_ramp), box)
+    crop = image_bgr[v0:v1, u0:u1]
+    membership = soft_membership(cv2.cvtColor(crop, cv2.COLOR_BGR2HSV), hsv_ranges, edge_ramp,
+                                 hue_ramp)
+    if linear_edges:
+        membership = linear_coverage(crop, membership)
+    return ViewObservation(membership, box)
 
 
 class BottleSilhouette:
@@ -265,21 +273,20 @@ class BottleSilhouette:
         axis = axis if costs[0] <= costs[1] else -axis
         first = self._fit_from(pixels, observed, centre, axis, sight)
         fits, evaluations = [first], 2 + first.evaluations
-        # the cost is flat in the elevation near the plane across the line of sight, so the fit
-        # can stop in a local minimum there: restart from the least-cost elevation of a scan at
-        # the fitted centre and edge (and from the mirrored elevation), keep the best
-        # at the start's centre with the blurred-coverage edge, and at the fitted centre and
-        # edge (a wrong depth of the centre and a wrong elevation can make one valley)
+        # the cost is flat in the elevation near the plane across the line of sight and a wrong
+        # depth of the centre with a wrong elevation can make one valley, so the fit can stop
+        # in a local minimum: restart from the lowest minima of the cost profiled over the
+        # elevation (the centre's depth and the edge shift fitted at each), keep the best
         starts: list[tuple[Array, Array]] = []
         if self.config.mirrored:
             starts.append((first.centre, first.axis - 2.0 * float(first.axis @ sight) * sight))
         if self.config.scan_step_deg > 0.0:
-            for c, edge in ((centre, (0.0, self._sigma)), (first.centre, first.edge)):
-                scanned, count = self._scan(pixels, observed, c, first.axis, sight, edge)
-                evaluations += count
-                if all(_angle_deg(scanned, a) > 0.5 * self.config.scan_step_deg
-                       for a in [first.axis] + [s[1] for s in starts]):
-                    starts.append((c, scanned))
+            minima, count = self._profile(pixels, observed, centre, first.axis, sight)
+            evaluations += count
+            for c, a in minima[:2]:
+                if all(_angle_deg(a, b) > 0.5 * self.config.scan_step_deg
+                       for b in [first.axis] + [s[1] for s in starts]):
+                    starts.append((c, a))
         for c, a in starts:
             fits.append(self._fit_from(pixels, observed, c, a / np.linalg.norm(a), sight))
             evaluations += fits[-1].evaluations
@@ -287,21 +294,29 @@ class BottleSilhouette:
         return SilhouetteFit(best.centre, best.axis, best.cost, min(costs), evaluations,
                              best.gains, best.edge)
 
-    def _scan(self, pixels: list[Array], observed: list[Array], centre: Array, axis: Array,
-              sight: Array, edge: tuple[float, float]) -> tuple[Array, int]:
-        """The axis of least cost on a grid of elevations (towards the camera) within
+    def _profile(self, pixels: list[Array], observed: list[Array], centre: Array, axis: Array,
+                 sight: Array) -> tuple[list[tuple[Array, Array]], int]:
+        """The cost profiled over a grid of elevations (towards the camera) within
         ``scan_range_deg`` of the plane across the line of sight, the axis' turn in that plane
-        kept; and the number of cost evaluations."""
+        kept, the centre's depth along the line of sight and the edge shift fitted at each:
+        its local minima (centre, axis), lowest first, and the number of cost evaluations."""
         flat = axis - float(axis @ sight) * sight
         norm = float(np.linalg.norm(flat))
         if norm < 1e-6:
-            return axis, 0
+            return [], 0
         flat /= norm
         limit, step = self.config.scan_range_deg, self.config.scan_step_deg
         grid = np.radians(np.arange(-limit, limit + 0.5 * step, step))
-        candidates = [math.cos(e) * flat + math.sin(e) * sight for e in grid]
-        costs = [self._cost(pixels, observed, centre, a, edge) for a in candidates]
-        return candidates[int(np.argmin(costs))], len(candidates)
+        profile = [self._fit_from(pixels, observed, centre,
+                                  math.cos(e) * flat + math.sin(e) * sight, sight, free='range')
+                   for e in grid]
+        costs = np.array([f.cost for f in profile])
+        padded = np.concatenate([[np.inf], costs, [np.inf]])
+        minima = [k for k in range(len(costs))
+                  if padded[k + 1] <= padded[k] and padded[k + 1] <= padded[k + 2]]
+        minima.sort(key=lambda k: costs[k])
+        return ([(profile[k].centre, profile[k].axis) for k in minima],
+                sum(f.evaluations for f in profile))
 
     def _samples(self, observations: Sequence[ViewObservation], centre: Array, axis: Array
                  ) -> tuple[list[Array], list[Array]]:
@@ -359,22 +374,28 @@ class BottleSilhouette:
         return 0.5 * float(r @ r)
 
     def _fit_from(self, pixels: list[Array], observed: list[Array], centre: Array, axis: Array,
-                  sight: Array) -> SilhouetteFit:
+                  sight: Array, free: str | None = None) -> SilhouetteFit:
+        """Levenberg-Marquardt from (``centre``, ``axis``) over the parameters ``free`` (the
+        configured ones; ``range``: only the centre's depth along the line of sight, with the
+        edge shift and the blurred-coverage width, for the elevation profile)."""
+        free = free or self.config.free
         across = sight - float(sight @ axis) * axis  # the elevation direction
         norm = float(np.linalg.norm(across))
         across = across / norm if norm > 1e-9 else np.cross(axis, [1.0, 0.0, 0.0])
         turn = np.cross(axis, across)
         turn /= np.linalg.norm(turn)
         scale_m = 1e-3  # parameters in mm and mrad
-        n = 5 if self.config.free == 'pose' else 2
+        n = {'pose': 5, 'depth': 2, 'range': 1}[free]
 
         def pose(x: Array) -> tuple[Array, Array]:
-            if self.config.free == 'pose':
+            if free == 'pose':
                 c = centre + scale_m * x[:3]
                 a = axis + scale_m * (x[3] * across + x[4] * turn)
-            else:
+            elif free == 'depth':
                 c = centre + scale_m * x[0] * sight
                 a = axis + scale_m * x[1] * across
+            else:
+                c, a = centre + scale_m * x[0] * sight, axis
             return c, a / np.linalg.norm(a)
 
         def run(x0: Array, edge: Callable[[Array], tuple[float, float]], columns: int
@@ -405,7 +426,11 @@ class BottleSilhouette:
                                  method='lm', xtol=1e-4, ftol=1e-6,
                                  max_nfev=self.config.max_evaluations)
 
-        if self.config.fit_edge:
+        if free == 'range':
+            result = run(np.zeros(n + 1), lambda x: (float(x[n]), self._sigma), n + 1)
+            evaluations = int(result.nfev)
+            edge = (float(result.x[n]), self._sigma)
+        elif self.config.fit_edge:
             # first with the smooth blurred-coverage edge width and only its shift (a sharp
             # edge makes the cost nearly piecewise constant far from the minimum), then the
             # width too
