@@ -39,28 +39,32 @@ def linear_coverage(
     k = _kernel(band_px)
     inner = cv2.erode(core, k)
     outer = cv2.dilate(core, k)
-    ys, xs = np.nonzero(outer - inner)  # the band: neither core nor background
-    if ys.size == 0:
+    band = np.flatnonzero(outer - inner)  # neither core nor background (flat indices: fast)
+    if band.size == 0:
         return weights
+    outer ^= 1  # now the background
     # box sums of [colour, 255] over the core's and the background's pixels
     bgra = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2BGRA)
     size = (2 * window_px + 1, 2 * window_px + 1)
     core_sums, background_sums = (
-        cv2.boxFilter(cv2.bitwise_and(bgra, bgra, mask=mask), cv2.CV_32F, size,
-                      normalize=False, borderType=cv2.BORDER_CONSTANT)[ys, xs]
-        for mask in (inner, 1 - outer))
+        np.take(cv2.boxFilter(cv2.bitwise_and(bgra, bgra, mask=mask), cv2.CV_32F, size,
+                              normalize=False, borderType=cv2.BORDER_CONSTANT).reshape(-1, 4),
+                band, axis=0)
+        for mask in (inner, outer))
     nf, nb = core_sums[:, 3] / 255.0, background_sums[:, 3] / 255.0
     F = core_sums[:, :3] / np.maximum(nf, 1e-6)[:, None]
     B = background_sums[:, :3] / np.maximum(nb, 1e-6)[:, None]
     d = F - B
     d2 = (d * d).sum(axis=1)
-    alpha = ((image_bgr[ys, xs] - B) * d).sum(axis=1) / np.maximum(d2, 1e-6)
+    colour = np.take(image_bgr.reshape(-1, 3), band, axis=0)
+    alpha = ((colour - B) * d).sum(axis=1) / np.maximum(d2, 1e-6)
     usable = (nf > 0.5) & (nb > 0.5) & (d2 >= _MIN_CONTRAST2)
     out = inner.astype(np.float32)
-    out[ys, xs] = np.where(usable, np.clip(alpha, 0.0, 1.0), weights[ys, xs])
+    np.put(out, band, np.where(usable, np.clip(alpha, 0.0, 1.0), np.take(weights, band)))
     return out
 
 
 @functools.lru_cache(maxsize=8)
 def _kernel(band_px: int) -> NDArray[np.uint8]:
     return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * band_px + 1, 2 * band_px + 1))
+
