@@ -2,6 +2,7 @@
 
     .venv/bin/python bench/bench_tracker.py [--pairs 300] [--configs ...] [--node BAG --rate 2.0]
     .venv/bin/python bench/bench_tracker.py --ab /tmp/trk_old/src/ts_tracker [--rounds 3]
+    .venv/bin/python bench/bench_tracker.py --bags bags/pour:src/ts_tracker/config/objects/pour.yaml
 
 1. Core: median and 95th percentile time of ``StereoTracker.process`` on one 640x480 stereo
    pair with 4 objects (red box, green cylinder, blue bottle, yellow box) rendered by ts_sim's
@@ -23,6 +24,8 @@
    (private ROS domain, loopback) and counts the ``/tracker/objects`` messages against the
    stereo pairs played (a 15 Hz bag at rate 2.0 is a 30 Hz stream); ``--node-params FILE``
    gives the node a parameter file (``src/ts_tracker/config/objects/<scene>.yaml``).
+4. ``--bags BAG[:PARAMS] ...``: the core's CPU time per pair on a bag's own images as
+   ``track_bag`` tracks it (with the parameter file PARAMS if given).
 """
 
 from __future__ import annotations
@@ -265,6 +268,38 @@ def bench_node(bag: Path, rate: float, params: Path | None = None) -> None:
     print(play.log().strip().splitlines()[-1] if play.log().strip() else '')
 
 
+def bench_bags(specs: list[str]) -> None:
+    """CPU time of ``StereoTracker.process`` per pair of each ``BAG[:PARAMS]`` as ``track_bag``
+    tracks it (the bag's own objects and views; JPEG decoding not counted)."""
+    from ts_tracker import tracker as tracker_module
+    from ts_tracker.config import load_parameters, pipeline_config_from_parameters
+    from ts_tracker.offline import track_bag
+
+    cv2.setNumThreads(1)
+    times: list[float] = []
+    process = tracker_module.StereoTracker.process
+
+    def timed(self, *args):
+        c = time.thread_time()
+        out = process(self, *args)
+        times.append(time.thread_time() - c)
+        return out
+
+    tracker_module.StereoTracker.process = timed
+    try:
+        for spec in specs:
+            bag, _, params = spec.partition(':')
+            times.clear()
+            flat = load_parameters(Path(params)) if params else {}
+            track_bag(Path(bag), pipeline_config_from_parameters(flat))
+            ms = 1e3 * np.array(times)
+            print(f'bag {bag} ({params or "built-in defaults"}): {len(ms)} pairs, CPU median '
+                  f'{np.median(ms):.2f} ms, p95 {np.percentile(ms, 95):.2f} ms (load average '
+                  f'{os.getloadavg()[0]:.1f})')
+    finally:
+        tracker_module.StereoTracker.process = process
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--pairs', type=int, default=300)
@@ -276,12 +311,17 @@ def main() -> int:
     parser.add_argument('--ab', type=Path, default=None,
                         help='ts_tracker source folder of another checkout to compare with')
     parser.add_argument('--rounds', type=int, default=3)
+    parser.add_argument('--bags', nargs='+', default=None, metavar='BAG[:PARAMS]',
+                        help='time the core on these bags instead (with PARAMS if given)')
     parser.add_argument('--json', action='store_true', help='print only the figures as JSON')
     parser.add_argument('--worker', choices=list(CONFIGS), default=None,
                         help='(used by --ab) track blocks of pairs read from stdin')
     args = parser.parse_args()
     if args.worker is not None:
         _worker(args.worker)
+        return 0
+    if args.bags:
+        bench_bags(args.bags)
         return 0
     if args.ab is not None:
         bench_ab(args.ab, args.pairs, args.rounds, args.configs)
