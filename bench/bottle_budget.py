@@ -163,6 +163,21 @@ def render_frames(mode: str, poses: int, seed: int = 3) -> Iterator[Frame]:
         yield images[0], images[1], pan, tilt, position, rotation[:, 2]
 
 
+def combine_cues(rig: StereoRig, normals: list[np.ndarray], v_e: np.ndarray, centre: np.ndarray,
+                 end_px: float = 0.3, line_px: float = 0.05) -> np.ndarray:
+    """Planes and end vector weighted as in ``StereoMatcher._axis`` (end error ``end_px``)."""
+    f, depth = rig.left.fx, float(centre[2])
+    s_n2 = 2.0 * (depth * line_px / f) ** 2
+    s_lat2 = (depth * end_px / f) ** 2
+    s_dep2 = 4.0 * (depth * depth * end_px / (f * rig.baseline)) ** 2
+    r = centre / np.linalg.norm(centre)
+    rr = np.outer(r, r)
+    c_inv = (np.eye(3) - rr) / s_lat2 + rr / s_dep2
+    M = sum(np.outer(n, n) for n in normals) / s_n2 + c_inv
+    v = np.linalg.solve(M, c_inv @ v_e)
+    return v / np.linalg.norm(v)
+
+
 def _angle(u: np.ndarray, v: np.ndarray) -> float:
     cos = abs(float(u @ v)) / float(np.linalg.norm(u) * np.linalg.norm(v))
     return math.degrees(math.acos(min(1.0, cos)))
@@ -355,19 +370,9 @@ class Budget:
         k = min(roots, key=lambda k: abs(grid[k] - phi0))
         return self._combine(normals, vectors[k], centre)
 
-    def _combine(self, normals: list[np.ndarray], v_e: np.ndarray, centre: np.ndarray,
-                 end_px: float = 0.3, line_px: float = 0.05) -> np.ndarray:
-        """Planes and end vector weighted as in ``StereoMatcher._axis`` (end error ``end_px``)."""
-        f, depth = self.rig.left.fx, float(centre[2])
-        s_n2 = 2.0 * (depth * line_px / f) ** 2
-        s_lat2 = (depth * end_px / f) ** 2
-        s_dep2 = 4.0 * (depth * depth * end_px / (f * self.rig.baseline)) ** 2
-        r = centre / np.linalg.norm(centre)
-        rr = np.outer(r, r)
-        c_inv = (np.eye(3) - rr) / s_lat2 + rr / s_dep2
-        M = sum(np.outer(n, n) for n in normals) / s_n2 + c_inv
-        v = np.linalg.solve(M, c_inv @ v_e)
-        return v / np.linalg.norm(v)
+    def _combine(self, normals: list[np.ndarray], v_e: np.ndarray, centre: np.ndarray
+                 ) -> np.ndarray:
+        return combine_cues(self.rig, normals, v_e, centre)
 
     def report(self) -> None:
         def stats(values: np.ndarray) -> str:
