@@ -116,7 +116,7 @@ class Harness:
         labels = [('tracker', '(a) tracker'), ('fit', '(b) fit from tracker')]
         if self.truth_start:
             labels.append(('truth', '(c) fit from truth'))
-        for lo, hi in (*BINS, (60.0, 90.1)):
+        for lo, hi in (*BINS, (60.0, 90.1), (0.0, 90.1)):
             sel = [r for r in self.rows if lo <= r['tilt'] < hi]
             if not sel:
                 continue

@@ -22,16 +22,19 @@ membership = gain * Phi((shift - distance) / width) + offset, with gain and offs
 (solved linearly at every evaluation) and the edge's shift and width shared by both views
 (fitted with the pose; a shift that differed between the views would read as a tilt in depth).
 
-Fit: Levenberg-Marquardt (``scipy.optimize.least_squares``, forward differences) over the
+Fit: Levenberg-Marquardt (``scipy.optimize.least_squares``; Jacobian by the chain rule through
+each pixel's deciding hull edge, the rim pixels' derivatives by forward differences) over the
 centre (3) and the axis (2: the tilt in depth, i.e. the elevation towards the camera, and the
 turn in the image plane) from a start pose, or only the centre's depth along the line of sight
-and the elevation (``free='depth'``). Which end is the neck is decided by the lower cost of
-the two orientations at the start. The cost is flat within a few degrees of the plane across
-the line of sight (an end cap's rim looks the same tilted either way) and a fit can stop in a
-local minimum (a wrong depth of the centre and a wrong elevation can make one valley), so after
-the first fit the cost is profiled over a grid of elevations (the centre's depth and the edge
-shift fitted at each), the fit restarted from the profile's two lowest minima that are new, and
-the best result kept.
+and the elevation (``free='depth'``), first with the edge width held at sigma (the sharp
+fitted edge makes the cost nearly piecewise constant far from the minimum), then with it free.
+Only pixels within ``band_px`` of the start's predicted boundary are compared. Which end is
+the neck is decided by the lower cost of the two orientations at the start. The cost is flat
+within a few degrees of the plane across the line of sight (an end cap's rim looks the same
+tilted either way) and a fit can stop in a local minimum (a wrong depth of the centre and a
+wrong elevation can make one valley), so after the first fit the cost is profiled over a grid
+of elevations (the centre's depth and the edge shift fitted at each), the fit restarted from
+the profile's two lowest minima that are new, and the best result kept.
 No ROS; numpy, scipy and OpenCV.
 """
 
