@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
+import pytest
 
 from ts_tracker.matting import linear_coverage
 from ts_tracker.segmentation import (
@@ -67,6 +68,19 @@ def test_a_background_like_the_object_keeps_the_soft_membership() -> None:
     soft[19, 20:43] = 0.4
     matted = linear_coverage(image, soft)
     assert matted[19, 30] == np.float32(0.4)
+
+
+@pytest.mark.parametrize('edge_ramp', [0.0, 15.0])
+def test_segmenter_linear_edges_recover_the_centroid(edge_ramp: float) -> None:
+    # with the binary mask of the built-in defaults (edge_ramp 0) as well as the soft one
+    image, truth = _disc_over_two_backgrounds((31.3, 30.6), 14.2, (200, 200, 200), (150, 60, 140))
+    image = cv2.copyMakeBorder(image, 40, 40, 40, 40, cv2.BORDER_REPLICATE)
+    green = ObjectColour('green', GREEN_HSV, min_area_px=40.0)
+    true_centroid = blob_from_mask(truth.astype(np.float32), (40, 40)).centroid
+    config = SegmentationConfig(edge_ramp=edge_ramp, hue_ramp=20.0 if edge_ramp else 0.0,
+                                linear_edges=True)
+    blob = ViewSegmenter([green], config).detect(image).blobs['green'][0]
+    assert np.linalg.norm(blob.centroid - true_centroid) < 0.03
 
 
 def test_segmenter_linear_edges_moves_the_centroid_back() -> None:
