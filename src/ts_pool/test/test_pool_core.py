@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ts_pool.conflicts import jacobian_full_row_rank, predefined_conflict
-from ts_pool.demonstration import RawDemonstration, Segmenter
+from ts_pool.demonstration import BoundaryCutter, RawDemonstration, Segmenter
 from ts_pool.errors import DemonstrationRejected, PoolError
 from ts_pool.pool import PoolConfig, build_pool, task_spaces_from_description
 from ts_pool.resampling import ResampleConfig, principal_axis, resample
@@ -352,3 +352,30 @@ def test_a_recovered_demonstration_takes_the_salient_object_it_is_given() -> Non
     got += seg.observe(3.1, obs, 'history')
     [demo] = got
     assert demo.salient == 'red'
+
+
+@pytest.mark.parametrize('expected', [True, False])
+def test_an_expected_history_source_holds_a_demonstration_back_until_it_delivers(
+        expected: bool) -> None:
+    # a restarted selector: the live reader delivers demonstration 1's samples at once, its
+    # transient-local history reader delivers demonstration 0 only later
+    cutter: BoundaryCutter[int] = BoundaryCutter()
+    if expected:
+        cutter.expect('history')
+    cutter.boundary(0.0, 0)
+    cutter.boundary(10.0, -1)
+    cutter.boundary(11.0, 1)
+    early = cutter.ready() if cutter.add(12.0, 120, 'live') else []
+    early += cutter.ready()
+    history = [s for k in range(105) if cutter.add(0.1 * k, k, 'history')
+               for s in cutter.ready()]
+    segments = early + history
+    if expected:
+        assert early == []
+        assert [s.index for s in segments] == [0]
+        assert len(segments[0].items) == 100  # all of 0.0 .. 9.9
+    else:
+        # without it, demonstration 0 is closed empty before the history comes, whose samples
+        # are then late
+        assert segments == []
+        assert cutter.late >= 100

@@ -130,6 +130,12 @@ class BoundaryCutter(Generic[T]):
         start = self._bounds[-1].stamp
         return len(self._items) - bisect.bisect_left(self._items, start, key=lambda e: e[0])
 
+    def expect(self, source: str) -> None:
+        """A source that will deliver but may not have yet (a transient-local history reader
+        not yet served): demonstrations are not complete before it delivered an item at or after
+        their end, as for a source that has delivered already."""
+        self._newest.setdefault(source, -math.inf)
+
     def skip(self, indices: set[int]) -> None:
         """Never hand out these demonstrations (a restarted pool has them from its restart
         state; a publisher's history may deliver their frames again)."""
@@ -282,6 +288,12 @@ class Segmenter:
     def late_frames(self) -> int:
         """Frames dropped because their demonstration had been handed out already."""
         return self._cutter.late
+
+    def expect(self, source: str) -> None:
+        """A source that will deliver but may not have yet (a transient-local history reader
+        not yet served): demonstrations are not complete before it delivered an item at or after
+        their end, as for a source that has delivered already."""
+        self._newest.setdefault(source, -math.inf)
 
     def skip(self, indices: set[int]) -> None:
         """Never hand out these demonstrations again (reloaded from the restart state)."""

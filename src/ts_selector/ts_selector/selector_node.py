@@ -88,7 +88,8 @@ class SelectorNode(Node):
         self._costs_ended_at: rclpy.time.Time | None = None
         self._grace = float(param('boundary_grace_s', 1.0,
                                   'hand out a demonstration\'s cost trace this long (wall time) '
-                                  'after its end boundary at the latest (s)'))
+                                  'after its end boundary, or after the last sample of the '
+                                  'history reader if later, at the latest (s)'))
         self._trajectories: dict[int, JointTrajectory] = {}
         self._description: String | None = None
         self._done_key = ''
@@ -115,6 +116,11 @@ class SelectorNode(Node):
         self.create_subscription(DiagnosticArray, '/human_model/costs',
                                  lambda msg: self._on_costs(msg, 'costs (history)'),
                                  latched(max(1, history_depth)))
+        # a restarted selector's history reader may be served seconds after the live one
+        # (12000 samples on a loaded machine): a demonstration waits for it, and the grace
+        # below counts from its last arrival
+        self._costs.expect('costs (history)')
+        self._history_arrival: rclpy.time.Time | None = None
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
         subscribe_boundaries(self, self._on_boundary)
         self.create_timer(0.25, self._on_timer)
@@ -130,6 +136,8 @@ class SelectorNode(Node):
             self.get_logger().warning(f'dropped /human_model/costs message: {err}',
                                       throttle_duration_sec=5.0)
             return
+        if source == 'costs (history)':
+            self._history_arrival = self.get_clock().now()
         self._costs.add(t, costs, source)
         self._add_traces(self._costs.ready())
 
@@ -148,7 +156,11 @@ class SelectorNode(Node):
         now = self.get_clock().now()
         if self._costs_ended_at is None:
             self._costs_ended_at = now
-        elif (now - self._costs_ended_at).nanoseconds * 1e-9 >= self._grace:
+            return
+        quiet_since = self._costs_ended_at
+        if self._history_arrival is not None and self._history_arrival > quiet_since:
+            quiet_since = self._history_arrival  # the history is still being delivered
+        if (now - quiet_since).nanoseconds * 1e-9 >= self._grace:
             self._costs_ended_at = None
             self._add_traces(self._costs.ready(force=True))
 
