@@ -28,7 +28,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).parent))
 from bottle_budget import _bag_rig, bag_frames, combine_cues, render_frames
 
-from ts_tracker.bottle_prior import BottleModel, BottlePrior, _cross
+from ts_tracker.bottle_prior import BottleModel, BottlePrior
 from ts_tracker.camera_model import StereoRig
 from ts_tracker.config import load_parameters, pipeline_config_from_parameters
 from ts_tracker.head_kinematics import camera_poses
@@ -40,21 +40,7 @@ SQRT3 = math.sqrt(3.0)
 
 def predicted_moments(prior: BottlePrior, centre: np.ndarray, axes: np.ndarray) -> np.ndarray:
     """(2 views, K, 6): m00, m10, m01, m20, m11, m02 of the hull-union silhouette."""
-    rig = prior.rig
-    left = rig.left
-    fx, fy, cx, cy = left.fx, left.fy, left.cx, left.cy
-    ref = np.where(np.abs(axes[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
-    e1 = _cross(axes, ref)
-    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
-    e2 = _cross(axes, e1)
-    ring = prior._cos[None, :, None] * e1[:, None] + prior._sin[None, :, None] * e2[:, None]
-    points = (centre + prior._heights[None, :, None, None] * axes[:, None, None]
-              + prior._radii[None, :, None, None] * ring[:, None])
-    shifts = np.array([0.0, rig.baseline])
-    z = np.maximum(points[..., 2], 1e-6)
-    u = fx * (points[None, ..., 0] - shifts[:, None, None, None]) / z + cx
-    v = np.broadcast_to(fy * points[..., 1] / z + cy, u.shape)
-    uv = np.stack([u, v], axis=-1)  # (2, K, n, P, 2)
+    uv = prior.rim_pixels(centre, axes)  # (2, K, n, P, 2)
     rim = _poly_moments(uv)
     pairs = np.concatenate([uv[:, :, :-1], uv[:, :, 1:]], axis=3).astype(np.float32)
     flat = pairs.reshape(-1, pairs.shape[3], 2)

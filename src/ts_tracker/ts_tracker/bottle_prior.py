@@ -24,6 +24,7 @@ No ROS, numpy and OpenCV only.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -79,6 +80,22 @@ class BottleModel:
         p = np.array(self.profile, float).reshape(-1, 2)
         return np.column_stack([0.5 * self.diameter * p[:, 0], self.height * p[:, 1]])
 
+    def rim_points(self, centre: Array, axes: Array, points: int) -> Array:
+        """3D points (K, n rings, ``points``, 3) of each profile ring's rim circle with the
+        reference point at ``centre`` (3,) and the axis along each of ``axes`` (K, 3) (unit,
+        bottom to top), in the frame of ``centre``."""
+        axes = np.asarray(axes, float)
+        ref = np.where(np.abs(axes[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
+        e1 = _cross(axes, ref)
+        e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+        e2 = _cross(axes, e1)
+        cos, sin = _circle(points)
+        ring = cos[None, :, None] * e1[:, None] + sin[None, :, None] * e2[:, None]  # (K, P, 3)
+        rings = self.rings
+        heights = rings[:, 1] - self.reference_fraction * self.height
+        return (np.asarray(centre, float) + heights[None, :, None, None] * axes[:, None, None]
+                + rings[None, :, None, None, 0] * ring[:, None])
+
     @property
     def reference_fraction(self) -> float:
         """Height fraction of the reference point: int z r dz / int r dz (side silhouette
@@ -103,35 +120,30 @@ class BottlePrior:
         self.model = model
         self.rig = rig
         self.elevation_std = math.radians(elevation_std_deg)
-        rings = model.rings
-        self._radii = rings[:, 0]
-        self._heights = rings[:, 1] - model.reference_fraction * model.height
-        angles = np.linspace(0.0, 2.0 * math.pi, _RIM_POINTS, endpoint=False)
-        self._cos, self._sin = np.cos(angles), np.sin(angles)
 
     def reset(self) -> None:
         """No state between frames (for the tracker's reset)."""
 
     # -- prediction ------------------------------------------------------------------------------
+    def rim_pixels(self, centre: Array, axes: Array) -> Array:
+        """Rectified pixels (2 views, K, n rings, P, 2) of the profile rings' rim circles for
+        each candidate unit axis (K, 3) (bottom to top, left rectified frame)."""
+        left = self.rig.left
+        fx, fy, cx, cy = left.fx, left.fy, left.cx, left.cy
+        points = self.model.rim_points(centre, axes, _RIM_POINTS)  # (K, n, P, 3)
+        shifts = np.array([0.0, self.rig.baseline])
+        z = np.maximum(points[..., 2], 1e-6)
+        u = fx * (points[None, ..., 0] - shifts[:, None, None, None]) / z + cx
+        v = np.broadcast_to(fy * points[..., 1] / z + cy, u.shape)
+        return np.stack([u, v], axis=-1)
+
     def offsets(self, centre: Array, axes: Array) -> Array:
         """Per view (left, right) and candidate unit axis (K, 3) (bottom to top, left rectified
         frame): silhouette centroid minus projected reference point (2, K, 2), rectified px."""
         left = self.rig.left
         fx, fy, cx, cy = left.fx, left.fy, left.cx, left.cy
-        axes = np.asarray(axes, float)
-        ref = np.where(np.abs(axes[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
-        e1 = _cross(axes, ref)
-        e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
-        e2 = _cross(axes, e1)
-        ring = (self._cos[None, :, None] * e1[:, None] + self._sin[None, :, None] * e2[:, None])
-        # (K, n rings, P points, 3)
-        points = (centre + self._heights[None, :, None, None] * axes[:, None, None]
-                  + self._radii[None, :, None, None] * ring[:, None])
+        uv = self.rim_pixels(centre, axes)  # (2, K, n, P, 2)
         shifts = np.array([0.0, self.rig.baseline])
-        z = np.maximum(points[..., 2], 1e-6)
-        u = fx * (points[None, ..., 0] - shifts[:, None, None, None]) / z + cx
-        v = np.broadcast_to(fy * points[..., 1] / z + cy, u.shape)
-        uv = np.stack([u, v], axis=-1)  # (2, K, n, P, 2)
         projected = np.column_stack([fx * (centre[0] - shifts) / centre[2] + cx,
                                      np.full(2, fy * centre[1] / centre[2] + cy)])
         rim = _shoelace(uv)  # (2, K, n, 3)
@@ -201,6 +213,13 @@ def _shoelace(polygons: Array) -> Array:
     out = np.stack([cross.sum(-1) / 2.0, ((x + xn) * cross).sum(-1) / 6.0,
                     ((y + yn) * cross).sum(-1) / 6.0], axis=-1)
     return out * np.where(out[..., :1] < 0.0, -1.0, 1.0)
+
+
+@functools.lru_cache(maxsize=4)
+def _circle(points: int) -> tuple[Array, Array]:
+    """Cosines and sines of ``points`` angles evenly around a circle."""
+    angles = np.linspace(0.0, 2.0 * math.pi, points, endpoint=False)
+    return np.cos(angles), np.sin(angles)
 
 
 def _cross(a: Array, b: Array) -> Array:

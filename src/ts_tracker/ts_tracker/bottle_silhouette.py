@@ -157,11 +157,7 @@ class BottleSilhouette:
         self.model = model
         self.rig = rig
         self.config = config or SilhouetteFitConfig()
-        rings = model.rings
-        self._radii = rings[:, 0]
-        self._heights = rings[:, 1] - model.reference_fraction * model.height
-        angles = np.linspace(0.0, 2.0 * math.pi, self.config.rim_points, endpoint=False)
-        self._circle = np.column_stack([np.cos(angles), np.sin(angles)])
+        self._rings = len(model.rings)
         self._sigma = math.sqrt(self.config.blur_px ** 2 + 1.0 / 12.0)
         self._cameras = (rig.left, rig.right)
         self._shifts = (np.zeros(3), np.array([rig.baseline, 0.0, 0.0]))
@@ -173,13 +169,7 @@ class BottleSilhouette:
         left rectified frame)."""
         camera: PinholeCamera = self._cameras[view]
         axis = np.asarray(axis, float) / np.linalg.norm(axis)
-        helper = np.array([1.0, 0.0, 0.0]) if abs(axis[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        e1 = np.cross(axis, helper)
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(axis, e1)
-        ring = self._circle[:, :1] * e1 + self._circle[:, 1:] * e2  # (P, 3)
-        points = (np.asarray(centre, float) + self._heights[:, None, None] * axis
-                  + self._radii[:, None, None] * ring[None])  # (n, P, 3) left rectified
+        points = self.model.rim_points(centre, axis[None], self.config.rim_points)[0]
         optical = (points - self._shifts[view]) @ camera.R  # rectified -> this optical frame
         return camera.project_raw(optical.reshape(-1, 3)).reshape(len(points), -1, 2)
 
@@ -192,7 +182,7 @@ class BottleSilhouette:
         """Per frustum the indices into the flat rim pixels (n * P, 2) of its convex hull."""
         P = self.config.rim_points
         out = []
-        for k in range(len(self._radii) - 1):
+        for k in range(self._rings - 1):
             pair = uv[k * P:(k + 2) * P]
             index = cv2.convexHull(pair.astype(np.float32), returnPoints=False)[:, 0]
             out.append(index.astype(np.intp) + k * P)

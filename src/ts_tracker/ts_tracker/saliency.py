@@ -25,6 +25,7 @@ salient object also drops its held saliency.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections import deque
 from collections.abc import Mapping
@@ -191,7 +192,7 @@ class SaliencyEstimator:
         speed = float(np.linalg.norm(p_last - p_old)) / max(t_last - t_old, 1e-3)
         if speed < c.rest_speed_mps:
             return True
-        recent = np.array([h[1] for h in list(history)[k:]])
+        recent = np.array([h[1] for h in itertools.islice(history, k, None)])
         largest_step = float(np.linalg.norm(np.diff(recent, axis=0), axis=1).max())
         return jump > c.jump_ratio * largest_step
 

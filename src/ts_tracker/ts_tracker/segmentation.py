@@ -369,16 +369,15 @@ class ViewSegmenter:
             weights = soft_membership(hsv, obj.hsv_ranges, ramp, self.config.hue_ramp)
             # zero outside the support (a masked AND: faster than numpy's masked assignment)
             weights = cv2.bitwise_and(weights, weights, mask=support)
-            if self.config.linear_edges:
-                weights = linear_coverage(image_bgr[v0:v1, u0:u1], weights)
-                weights = cv2.bitwise_and(weights, weights, mask=support)
-            return blob_from_mask(weights, (u0, v0))
-        fine = cv2.bitwise_and(threshold(hsv, obj.hsv_ranges), support)
-        if self.config.fill_holes:
-            outlines, _ = cv2.findContours(fine, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
-            cv2.drawContours(fine, outlines, -1, 255, thickness=cv2.FILLED)
+        else:
+            fine = cv2.bitwise_and(threshold(hsv, obj.hsv_ranges), support)
+            if self.config.fill_holes:
+                outlines, _ = cv2.findContours(fine, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+                cv2.drawContours(fine, outlines, -1, 255, thickness=cv2.FILLED)
+            if not self.config.linear_edges:
+                return blob_from_mask(fine, (u0, v0))
+            weights = fine.astype(np.float32) / 255.0
         if self.config.linear_edges:
-            weights = linear_coverage(image_bgr[v0:v1, u0:u1], fine.astype(np.float32) / 255.0)
+            weights = linear_coverage(image_bgr[v0:v1, u0:u1], weights)
             weights = cv2.bitwise_and(weights, weights, mask=support)
-            return blob_from_mask(weights, (u0, v0))
-        return blob_from_mask(fine, (u0, v0))
+        return blob_from_mask(weights, (u0, v0))
