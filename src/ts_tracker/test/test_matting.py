@@ -44,11 +44,17 @@ def test_coverage_is_linear_whatever_the_background() -> None:
     image, truth = _disc_over_two_backgrounds((31.3, 30.6), 14.2, (200, 200, 200), (150, 60, 140))
     hsv = cv2.cvtColor(image, cv2.COLOR_BGR2HSV)
     soft = soft_membership(hsv, GREEN_HSV, 15.0, 20.0)
-    matted = linear_coverage(image, soft)
     edge = (truth > 0.0) & (truth < 1.0)
     near_edge = cv2.dilate(edge.astype(np.uint8), np.ones((7, 7), np.uint8)) > 0
-    assert np.abs(matted - truth).max() < 0.08
+    # with the plain RGB distance every edge pixel is within 0.08 of its coverage
+    plain = linear_coverage(image, soft, chroma_weight=1.0)
+    assert np.abs(plain - truth).max() < 0.08
+    matted = linear_coverage(image, soft)
     assert np.abs(matted - truth)[~near_edge].max() < 1e-6
+    # weighted towards luma, only the pixels whose window straddles the two backgrounds (the
+    # background mean is then a mix of grey and violet, far off in luma) are worse
+    straddling = np.broadcast_to(np.abs(np.arange(64)[None, :] - 31.5) < 6.0, truth.shape)
+    assert np.abs(matted - truth)[~straddling].max() < 0.03
     # the soft membership is far off on the violet side, and the matting fixes the centroid
     violet_edge = edge & (np.arange(64)[None, :] >= 32)
     assert np.abs(soft - truth)[violet_edge].mean() > 0.2
@@ -95,3 +101,43 @@ def test_segmenter_linear_edges_moves_the_centroid_back() -> None:
         errors[linear] = float(np.linalg.norm(blob.centroid - true_centroid))
     assert errors[False] > 0.1
     assert errors[True] < 0.03
+
+
+def _square_through_jpeg(x0: float, y0: float, rng: np.random.Generator) -> np.ndarray:
+    """A 24 x 30 px olive square (BGR 22, 136, 153) at (x0, y0) over a brown table (88, 107,
+    124) of about the same luma, blurred (sigma 0.6 px), with noise, through JPEG 75 (4:2:0)."""
+    samples, size = 8, 96
+    offsets = (np.arange(samples) + 0.5) / samples
+    yy, xx = np.mgrid[0:size, 0:size]
+    coverage = np.zeros((size, size))
+    for oy in offsets:
+        for ox in offsets:
+            coverage += ((xx + ox >= x0) & (xx + ox < x0 + 24.0)
+                         & (yy + oy >= y0) & (yy + oy < y0 + 30.0))
+    coverage = coverage[..., None] / samples ** 2
+    image = coverage * np.array([22.0, 136.0, 153.0]) + (1.0 - coverage) * np.array(
+        [88.0, 107.0, 124.0])
+    image = cv2.GaussianBlur(image, (0, 0), 0.6) + rng.normal(0.0, 1.5, image.shape)
+    _, jpeg = cv2.imencode('.jpg', np.clip(np.round(image), 0, 255).astype(np.uint8),
+                           [cv2.IMWRITE_JPEG_QUALITY, 75])
+    return cv2.imdecode(jpeg, cv2.IMREAD_COLOR)
+
+
+def test_luma_weighted_matting_is_nearer_the_centroid_through_jpeg() -> None:
+    # JPEG's half-resolution chroma moves a chroma edge depending on where it falls on the
+    # chroma grid; an object with little luma contrast is then placed better when the matting
+    # trusts luma more than chroma
+    yellow = ObjectColour('yellow', (((20, 120, 80), (35, 255, 255)),), min_area_px=40.0)
+    rng = np.random.default_rng(0)
+    errors: dict[float, list[np.ndarray]] = {1.0: [], 0.1: []}
+    for _ in range(24):
+        x0, y0 = 30.0 + rng.uniform(0.0, 2.0), 28.0 + rng.uniform(0.0, 2.0)
+        image = _square_through_jpeg(x0, y0, rng)
+        true_centroid = np.array([x0 + 11.5, y0 + 14.5])  # pixel centres at integers
+        for weight, found in errors.items():
+            config = SegmentationConfig(edge_ramp=15.0, hue_ramp=20.0, linear_edges=True,
+                                        chroma_weight=weight)
+            blob = ViewSegmenter([yellow], config).detect(image).blobs['yellow'][0]
+            found.append(blob.centroid - true_centroid)
+    rms = {w: float(np.sqrt(np.mean(np.square(e)))) for w, e in errors.items()}
+    assert rms[0.1] < 0.8 * rms[1.0]

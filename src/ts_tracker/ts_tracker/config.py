@@ -35,6 +35,10 @@ _DESCRIPTIONS = {
     'segmentation.border_margin_px': 'drop blobs this close to the image border (-1 = keep)',
     'segmentation.fill_holes': 'fill holes of each fine mask (solid silhouettes)',
     'segmentation.linear_edges': 'edge pixels weigh their matted coverage (linear in it)',
+    'segmentation.matting_window_px': 'linear edges: object/background colours averaged within '
+                                      'this many pixels',
+    'segmentation.chroma_weight': 'linear edges: weight of chroma against luma differences '
+                                  '(JPEG chroma is subsampled; 1 = RGB distance)',
     'stereo.epipolar_tolerance_px': 'largest row difference of matched rectified centroids (px)',
     'stereo.epipolar_fraction': 'extra row tolerance as a fraction of the blob minor extent',
     'stereo.min_depth_m': 'nearest accepted depth (m)',

@@ -10,7 +10,16 @@ violet side only, in one view only when the two views see different things behin
 F and B are estimated per pixel as the mean colours of the nearby object core and nearby
 background (box filters over masks), and ``alpha = (c - B) . (F - B) / |F - B|^2`` (the
 projection onto the line between the two colours, as in closed-form local matting). A linear
-membership keeps the silhouette's moments through any symmetric blur. No ROS, numpy and OpenCV.
+membership keeps the silhouette's moments through any symmetric blur.
+
+The projection is a weighted least-squares estimate of alpha, and its weights are those of the
+errors of a JPEG-compressed colour: JPEG keeps the luma Y at full resolution but the chroma Cb, Cr
+at half resolution in both directions (4:2:0), quantised more coarsely, and the decoder
+interpolates them, which moves a chroma edge by up to a pixel depending on where it falls on the
+2-pixel chroma grid (a box over a table: the blue channel's edge 1 px outside the green's on one
+side, 0.2 px on the other). So the colour difference is measured in Y, Cb, Cr (BT.601, as in
+JPEG) with the chroma weighted by ``chroma_weight`` (1 = plain RGB distance); an edge with no luma
+contrast still gets its alpha from the chroma alone. No ROS, numpy and OpenCV.
 """
 
 from __future__ import annotations
@@ -24,17 +33,22 @@ from numpy.typing import NDArray
 # F and B must differ by this much (8-bit RGB distance squared) for alpha to be estimated;
 # nearer colours keep the soft membership
 _MIN_CONTRAST2 = 30.0 ** 2
+# BGR -> Y, Cb, Cr (BT.601, JPEG's)
+_BGR_TO_YCC = np.array([[0.114, 0.587, 0.299],
+                        [0.5, -0.331264, -0.168736],
+                        [-0.081312, -0.418688, 0.5]])
 
 
 def linear_coverage(
     image_bgr: NDArray[np.uint8], weights: NDArray[np.float32], band_px: int = 2,
-    window_px: int = 4,
+    window_px: int = 3, chroma_weight: float = 0.1,
 ) -> NDArray[np.float32]:
     """Coverage in [0, 1] of the object whose soft membership in ``image_bgr`` (same ROI) is
     ``weights``: 1 in the core (membership >= 0.5 eroded by ``band_px``), 0 outside the core
     dilated by ``band_px``, and in the band between the matted alpha with F and B averaged over
-    a (2 ``window_px`` + 1)^2 window. Pixels whose window has no core or no background, or
-    whose F and B are too alike, keep their soft membership."""
+    a (2 ``window_px`` + 1)^2 window and colour differences weighted by
+    :func:`colour_metric` (``chroma_weight``). Pixels whose window has no core or no
+    background, or whose F and B are too alike, keep their soft membership."""
     core = (weights >= 0.5).view(np.uint8)
     k = _kernel(band_px)
     inner = cv2.erode(core, k)
@@ -55,13 +69,20 @@ def linear_coverage(
     F = core_sums[:, :3] / np.maximum(nf, 1e-6)[:, None]
     B = background_sums[:, :3] / np.maximum(nb, 1e-6)[:, None]
     d = F - B
-    d2 = (d * d).sum(axis=1)
+    d_weighted = d @ colour_metric(chroma_weight)
     colour = np.take(image_bgr.reshape(-1, 3), band, axis=0)
-    alpha = ((colour - B) * d).sum(axis=1) / np.maximum(d2, 1e-6)
-    usable = (nf > 0.5) & (nb > 0.5) & (d2 >= _MIN_CONTRAST2)
+    alpha = ((colour - B) * d_weighted).sum(axis=1) / np.maximum(
+        (d * d_weighted).sum(axis=1), 1e-6)
+    usable = (nf > 0.5) & (nb > 0.5) & ((d * d).sum(axis=1) >= _MIN_CONTRAST2)
     out = inner.astype(np.float32)
     np.put(out, band, np.where(usable, np.clip(alpha, 0.0, 1.0), np.take(weights, band)))
     return out
+
+
+@functools.lru_cache(maxsize=8)
+def colour_metric(chroma_weight: float) -> NDArray[np.float64]:
+    """(3, 3) metric W on BGR differences: d^T W d = dY^2 + chroma_weight (dCb^2 + dCr^2)."""
+    return _BGR_TO_YCC.T @ np.diag([1.0, chroma_weight, chroma_weight]) @ _BGR_TO_YCC
 
 
 @functools.lru_cache(maxsize=8)

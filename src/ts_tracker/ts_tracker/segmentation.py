@@ -88,7 +88,9 @@ class SegmentationConfig:
     inner walls of a container or shaded faces are part of the silhouette). ``linear_edges``
     replaces the membership of the edge pixels by their matted coverage
     (:func:`ts_tracker.matting.linear_coverage`), linear in how much of the pixel the object
-    covers whatever lies behind it."""
+    covers whatever lies behind it, with the object and background colours averaged within
+    ``matting_window_px`` and chroma differences weighted by ``chroma_weight`` against luma
+    (JPEG keeps chroma at half resolution)."""
 
     downscale: int = 2
     morphology_kernel: int = 3
@@ -99,6 +101,8 @@ class SegmentationConfig:
     border_margin_px: int = 1
     fill_holes: bool = True
     linear_edges: bool = False
+    matting_window_px: int = 3
+    chroma_weight: float = 0.1
 
     def __post_init__(self) -> None:
         if self.downscale not in (1, 2, 4):
@@ -108,6 +112,9 @@ class SegmentationConfig:
             raise ConfigError('morphology_kernel, roi_margin_px, edge_ramp and hue_ramp must be '
                               '>= 0, '
                               'max_candidates >= 1')
+        if self.matting_window_px < 1 or not (0.0 < self.chroma_weight <= 1.0):
+            raise ConfigError(f'need matting_window_px >= 1 and 0 < chroma_weight <= 1, got '
+                              f'{self.matting_window_px}, {self.chroma_weight}')
 
 
 @dataclass(frozen=True)
@@ -378,6 +385,8 @@ class ViewSegmenter:
                 return blob_from_mask(fine, (u0, v0))
             weights = fine.astype(np.float32) / 255.0
         if self.config.linear_edges:
-            weights = linear_coverage(image_bgr[v0:v1, u0:u1], weights)
+            weights = linear_coverage(image_bgr[v0:v1, u0:u1], weights,
+                                      window_px=self.config.matting_window_px,
+                                      chroma_weight=self.config.chroma_weight)
             weights = cv2.bitwise_and(weights, weights, mask=support)
         return blob_from_mask(weights, (u0, v0))
