@@ -46,7 +46,7 @@ def test_coverage_is_linear_whatever_the_background() -> None:
     soft = soft_membership(hsv, GREEN_HSV, 15.0, 20.0)
     edge = (truth > 0.0) & (truth < 1.0)
     near_edge = cv2.dilate(edge.astype(np.uint8), np.ones((7, 7), np.uint8)) > 0
-    # with the plain RGB distance every edge pixel is within 0.08 of its coverage
+    # weighing luma and chroma alike, every edge pixel is within 0.08 of its coverage
     plain = linear_coverage(image, soft, chroma_weight=1.0)
     assert np.abs(plain - truth).max() < 0.08
     matted = linear_coverage(image, soft)

@@ -38,7 +38,7 @@ _DESCRIPTIONS = {
     'segmentation.matting_window_px': 'linear edges: object/background colours averaged within '
                                       'this many pixels',
     'segmentation.chroma_weight': 'linear edges: weight of chroma against luma differences '
-                                  '(JPEG chroma is subsampled; 1 = RGB distance)',
+                                  '(JPEG chroma is subsampled; 1 = both alike)',
     'stereo.epipolar_tolerance_px': 'largest row difference of matched rectified centroids (px)',
     'stereo.epipolar_fraction': 'extra row tolerance as a fraction of the blob minor extent',
     'stereo.min_depth_m': 'nearest accepted depth (m)',

@@ -16,10 +16,11 @@ The projection is a weighted least-squares estimate of alpha, and its weights ar
 errors of a JPEG-compressed colour: JPEG keeps the luma Y at full resolution but the chroma Cb, Cr
 at half resolution in both directions (4:2:0), quantised more coarsely, and the decoder
 interpolates them, which moves a chroma edge by up to a pixel depending on where it falls on the
-2-pixel chroma grid (a box over a table: the blue channel's edge 1 px outside the green's on one
-side, 0.2 px on the other). So the colour difference is measured in Y, Cb, Cr (BT.601, as in
-JPEG) with the chroma weighted by ``chroma_weight`` (1 = plain RGB distance); an edge with no luma
-contrast still gets its alpha from the chroma alone. No ROS, numpy and OpenCV.
+2-pixel chroma grid (an olive box on a brown table, bench scene: the blue channel's edge about
+a pixel outside the green's on one side, a fraction of that on the other). So the colour
+difference is measured in Y, Cb, Cr (BT.601, as in JPEG) with the chroma weighted by
+``chroma_weight`` (1: luma and chroma alike); an edge with no luma contrast still gets its alpha
+from the chroma alone. No ROS, numpy and OpenCV.
 """
 
 from __future__ import annotations
