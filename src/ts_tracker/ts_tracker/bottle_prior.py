@@ -89,12 +89,20 @@ class BottleModel:
         e1 = _cross(axes, ref)
         e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
         e2 = _cross(axes, e1)
+        # every rim point is height a + r cos e1 + r sin e2: one product for all candidates
+        coefficients = self._rim_coefficients(points)  # (n P, 3)
+        basis = np.stack([axes, e1, e2], axis=1)  # (K, 3, 3)
+        rim = coefficients @ basis  # (K, n P, 3)
+        return (rim + np.asarray(centre, float)).reshape(len(axes), -1, points, 3)
+
+    @functools.lru_cache(maxsize=4)  # noqa: B019 (a frozen dataclass, hashable, lives long)
+    def _rim_coefficients(self, points: int) -> Array:
+        """(n rings x ``points``, 3): height above the reference point, r cos, r sin."""
         cos, sin = _circle(points)
-        ring = cos[None, :, None] * e1[:, None] + sin[None, :, None] * e2[:, None]  # (K, P, 3)
         rings = self.rings
         heights = rings[:, 1] - self.reference_fraction * self.height
-        return (np.asarray(centre, float) + heights[None, :, None, None] * axes[:, None, None]
-                + rings[None, :, None, None, 0] * ring[:, None])
+        return np.stack([np.broadcast_to(heights[:, None], (len(rings), points)),
+                         rings[:, :1] * cos, rings[:, :1] * sin], axis=-1).reshape(-1, 3)
 
     @property
     def reference_fraction(self) -> float:
@@ -129,13 +137,12 @@ class BottlePrior:
         """Rectified pixels (2 views, K, n rings, P, 2) of the profile rings' rim circles for
         each candidate unit axis (K, 3) (bottom to top, left rectified frame)."""
         left = self.rig.left
-        fx, fy, cx, cy = left.fx, left.fy, left.cx, left.cy
         points = self.model.rim_points(centre, axes, _RIM_POINTS)  # (K, n, P, 3)
-        shifts = np.array([0.0, self.rig.baseline])
-        z = np.maximum(points[..., 2], 1e-6)
-        u = fx * (points[None, ..., 0] - shifts[:, None, None, None]) / z + cx
-        v = np.broadcast_to(fy * points[..., 1] / z + cy, u.shape)
-        return np.stack([u, v], axis=-1)
+        inverse_z = 1.0 / np.maximum(points[..., 2], 1e-6)
+        u_left = left.fx * points[..., 0] * inverse_z + left.cx
+        v = left.fy * points[..., 1] * inverse_z + left.cy
+        u_right = u_left - (left.fx * self.rig.baseline) * inverse_z
+        return np.stack([np.stack([u_left, v], axis=-1), np.stack([u_right, v], axis=-1)])
 
     def offsets(self, centre: Array, axes: Array) -> Array:
         """Per view (left, right) and candidate unit axis (K, 3) (bottom to top, left rectified

@@ -31,9 +31,10 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-# F and B must differ by this much (8-bit RGB distance squared) for alpha to be estimated;
-# nearer colours keep the soft membership
-_MIN_CONTRAST2 = 30.0 ** 2
+# F and B must differ by this much (8-bit RGB distance squared, here of colours / 255) for alpha
+# to be estimated; nearer colours keep the soft membership
+_MIN_CONTRAST2 = (30.0 / 255.0) ** 2
+_ONES = np.ones(3)
 # BGR -> Y, Cb, Cr (BT.601, JPEG's)
 _BGR_TO_YCC = np.array([[0.114, 0.587, 0.299],
                         [0.5, -0.331264, -0.168736],
@@ -66,15 +67,16 @@ def linear_coverage(
                               normalize=False, borderType=cv2.BORDER_CONSTANT).reshape(-1, 4),
                 band, axis=0)
         for mask in (inner, outer))
-    nf, nb = core_sums[:, 3] / 255.0, background_sums[:, 3] / 255.0
-    F = core_sums[:, :3] / np.maximum(nf, 1e-6)[:, None]
-    B = background_sums[:, :3] / np.maximum(nb, 1e-6)[:, None]
+    # the colours scaled by 1/255 (the count channel sums 255 per pixel)
+    F = core_sums[:, :3] / np.maximum(core_sums[:, 3:], 1e-3)
+    B = background_sums[:, :3] / np.maximum(background_sums[:, 3:], 1e-3)
     d = F - B
     d_weighted = d @ colour_metric(chroma_weight)
-    colour = np.take(image_bgr.reshape(-1, 3), band, axis=0)
-    alpha = ((colour - B) * d_weighted).sum(axis=1) / np.maximum(
-        (d * d_weighted).sum(axis=1), 1e-6)
-    usable = (nf > 0.5) & (nb > 0.5) & ((d * d).sum(axis=1) >= _MIN_CONTRAST2)
+    colour = np.take(image_bgr.reshape(-1, 3), band, axis=0) * (1.0 / 255.0)
+    # row-wise dot products as products with ones: numpy's sum over a 3-long last axis is slow
+    alpha = (((colour - B) * d_weighted) @ _ONES) / np.maximum((d * d_weighted) @ _ONES, 1e-12)
+    usable = ((core_sums[:, 3] > 127.5) & (background_sums[:, 3] > 127.5)
+              & ((d * d) @ _ONES >= _MIN_CONTRAST2))
     out = inner.astype(np.float32)
     np.put(out, band, np.where(usable, np.clip(alpha, 0.0, 1.0), np.take(weights, band)))
     return out
