@@ -41,6 +41,8 @@ def test_object_list_and_ranges_come_from_parameters() -> None:
     ({'objects': ['pink']}, 'has no pink.hsv_ranges'),
     ({'saliency.window_s': 0.0}, 'bad saliency parameters'),
     ({'stereo.min_depth_m': 5.0}, 'bad stereo parameters'),
+    ({'segmentation.chroma_weight': 0.0}, 'chroma_weight'),
+    ({'segmentation.matting_window_px': 0}, 'matting_window_px'),
 ])
 def test_bad_parameters_are_named(flat: dict, message: str) -> None:
     with pytest.raises(ConfigError, match=message):
