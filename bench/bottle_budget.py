@@ -183,7 +183,28 @@ def _angle(u: np.ndarray, v: np.ndarray) -> float:
     return math.degrees(math.acos(min(1.0, cos)))
 
 
-def _normal(camera: PinholeCamera, uv: np.ndarray, direction: np.ndarray) -> np.ndarray:
+def observed_pair(rig: StereoRig, segmenter: ViewSegmenter, geometry, left: np.ndarray,
+                  right: np.ndarray, pan: float, tilt: float, position: np.ndarray,
+                  axis_world: np.ndarray):
+    """The frame's truth in the left rectified frame and the green bottle's blobs: (R world <-
+    rectified, centre, axis, blobs per view, rectified first blobs), or None when the bottle is
+    not 0.8-1.5 m away or not seen in both views."""
+    T = camera_poses(pan, tilt, geometry)['camera_left']
+    R_world_rect = T[:3, :3] @ rig.left.R.T
+    centre = R_world_rect.T @ (position - T[:3, 3])
+    axis = R_world_rect.T @ axis_world
+    if not 0.8 <= centre[2] <= 1.5:
+        return None
+    blobs = [segmenter.detect(image).blobs.get('green', []) for image in (left, right)]
+    if not blobs[0] or not blobs[1]:
+        return None
+    rect = [rectify_blobs(cam, b[:1])[0] for cam, b in zip((rig.left, rig.right), blobs,
+                                                               strict=True)]
+    return R_world_rect, centre, axis, blobs, rect
+
+
+def plane_normal(camera: PinholeCamera, uv: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    """Unit normal of the plane through the camera centre and the image line (rectified)."""
     def ray(p: np.ndarray) -> np.ndarray:
         return np.array([(p[0] - camera.cx) / camera.fx, (p[1] - camera.cy) / camera.fy, 1.0])
 
@@ -267,23 +288,17 @@ class Budget:
     def frame(self, left: np.ndarray, right: np.ndarray, pan: float, tilt: float,
               position: np.ndarray, axis_world: np.ndarray, geometry) -> None:
         rig = self.rig
-        T = camera_poses(pan, tilt, geometry)['camera_left']
-        R_world_rect = T[:3, :3] @ rig.left.R.T
-        centre = R_world_rect.T @ (position - T[:3, 3])
-        axis = R_world_rect.T @ axis_world
-        if not 0.8 <= centre[2] <= 1.5:
+        observed = observed_pair(rig, self.segmenter, geometry, left, right, pan, tilt, position,
+                                 axis_world)
+        if observed is None:
             return
-        blobs = [self.segmenter.detect(image).blobs.get('green', []) for image in (left, right)]
-        if not blobs[0] or not blobs[1]:
-            return
-        rect = [rectify_blobs(cam, b[:1])[0] for cam, b in zip((rig.left, rig.right), blobs,
-                                                                   strict=True)]
+        R_world_rect, centre, axis, blobs, rect = observed
         m = self.matcher.match(rect[:1], rect[1:], 2.0)
         if m is None or m.axis is None:
             return
         bottom = centre - BOTTLE_CENTROID * self.height * axis
         top = centre + (1.0 - BOTTLE_CENTROID) * self.height * axis
-        normals = [_normal(cam, r.centroid, r.direction)
+        normals = [plane_normal(cam, r.centroid, r.direction)
                    for cam, r in zip((rig.left, rig.right), rect, strict=True)]
         true_normals = [np.cross(bottom - o, top - o)
                         for o in (np.zeros(3), np.array([rig.baseline, 0.0, 0.0]))]

@@ -26,14 +26,20 @@ import cv2
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
-from bottle_budget import _bag_rig, bag_frames, combine_cues, render_frames
+from bottle_budget import (
+    _bag_rig,
+    bag_frames,
+    combine_cues,
+    observed_pair,
+    plane_normal,
+    render_frames,
+)
 
 from ts_tracker.bottle_prior import BottleModel, BottlePrior
 from ts_tracker.camera_model import StereoRig
 from ts_tracker.config import load_parameters, pipeline_config_from_parameters
-from ts_tracker.head_kinematics import camera_poses
 from ts_tracker.segmentation import ViewSegmenter
-from ts_tracker.stereo import StereoMatcher, rectify_blobs
+from ts_tracker.stereo import StereoMatcher
 
 SQRT3 = math.sqrt(3.0)
 
@@ -135,27 +141,17 @@ class Experiment:
 
     def frame(self, left, right, pan, tilt, position, axis_world) -> None:
         rig = self.rig
-        T = camera_poses(pan, tilt, self.config.geometry)['camera_left']
-        R = T[:3, :3] @ rig.left.R.T
-        centre = R.T @ (position - T[:3, 3])
-        axis = R.T @ axis_world
-        if not 0.8 <= centre[2] <= 1.5:
+        observed = observed_pair(rig, self.segmenter, self.config.geometry, left, right, pan,
+                                 tilt, position, axis_world)
+        if observed is None:
             return
-        blobs = [self.segmenter.detect(im).blobs.get('green', []) for im in (left, right)]
-        if not blobs[0] or not blobs[1]:
-            return
-        rect = [rectify_blobs(cam, b[:1])[0] for cam, b in zip((rig.left, rig.right), blobs,
-                                                                   strict=True)]
+        R, centre, axis, _, rect = observed
         m = self.matcher.match(rect[:1], rect[1:], 2.0, self.prior)
         if m is None or m.axis is None:
             return
         up = R[2]
-        normals = []
-        for cam, r in zip((rig.left, rig.right), rect, strict=True):
-            def ray(p, cam=cam):
-                return np.array([(p[0] - cam.cx) / cam.fx, (p[1] - cam.cy) / cam.fy, 1.0])
-            n = np.cross(ray(r.centroid), ray(r.centroid + r.direction))
-            normals.append(n / np.linalg.norm(n))
+        normals = [plane_normal(cam, r.centroid, r.direction)
+                   for cam, r in zip((rig.left, rig.right), rect, strict=True)]
         # observed minus predicted (at the true pose) silhouette moments, per view: centroid
         # along the image axis and the major standard deviation
         pred = predicted_moments(self.prior, centre, axis[None])[:, 0]
