@@ -132,8 +132,15 @@ settle=(/task_space_pool/description /task_space_selector/scores)
 [ "${nodes[0]}" = tracker ] || has /tracker/objects && settle+=(/reproduction/joint_trajectory)
 ts_start settle ts_graph_wait --settle "${settle[@]}" --quiet 2.0 --after "$TS_LOG_DIR/played" \
   --within 20 --timeout 600
-first_input="${inputs[0]}"
-bag_play "$bag" --rate "$rate" --topics "${inputs[@]}" --wait-for-subscribers "$first_input" \
+# Every input must be matched before the first message: a volatile topic's messages published
+# before its subscriber matched are lost (the tracker once got its images before its head
+# states and tracked the first pairs with the wrong head pose; the salient object of a
+# demonstration changed). The head states go to the tracker and the gaze controller.
+waits=()
+for t in "${inputs[@]}"; do
+  if [ "$t" = /head/joint_states ]; then waits+=("$t:2"); else waits+=("$t"); fi
+done
+bag_play "$bag" --rate "$rate" --topics "${inputs[@]}" --wait-for-subscribers "${waits[@]}" \
   >"$TS_LOG_DIR/bag_play.log" 2>&1 || { cat "$TS_LOG_DIR/bag_play.log" >&2; exit 1; }
 touch "$TS_LOG_DIR/played"
 progress "$(grep 'bag_play: played' "$TS_LOG_DIR/bag_play.log")"
