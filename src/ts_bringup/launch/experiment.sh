@@ -132,9 +132,9 @@ settle=(/task_space_pool/description /task_space_selector/scores)
 [ "${nodes[0]}" = tracker ] || has /tracker/objects && settle+=(/reproduction/joint_trajectory)
 ts_start settle ts_graph_wait --settle "${settle[@]}" --quiet 2.0 --after "$TS_LOG_DIR/played" \
   --within 20 --timeout 600
-# Every input must be matched before the first message: a volatile topic's messages published
-# before its subscriber matched are lost (the tracker once got its images before its head
-# states and tracked the first pairs with the wrong head pose; the salient object of a
+# Wait for a subscriber on every input, not only the first: a volatile topic's messages
+# published before its subscriber is there are lost (the tracker once got its images before its
+# head states and tracked the first pairs with the wrong head pose; the salient object of a
 # demonstration changed). The head states go to the tracker and the gaze controller.
 waits=()
 for t in "${inputs[@]}"; do

@@ -156,8 +156,7 @@ def play(options: PlayOptions, ros_args: list[str] | None = None) -> int:
     lateness = 0.0
     realtime = False
     try:
-        published = {options.remap.get(t, t): pub for t, pub in publishers.items()}
-        if not _wait_for_subscribers(node, options, published):
+        if not _wait_for_subscribers(node, options):
             rc = 1
             return rc
         if options.delay > 0:
@@ -277,29 +276,17 @@ def _publish_clock(pub: object, t_ns: int) -> None:
     pub.publish(msg)  # type: ignore[attr-defined]
 
 
-def _wait_for_subscribers(node: object, options: PlayOptions,
-                          publishers: dict[str, object]) -> bool:
-    """Wait until every ``--wait-for-subscribers`` topic has its subscribers. On a played topic
-    (``publishers``, by published name) they are the subscriptions matched to its publisher,
-    i.e. those that will get its first message; a subscriber merely discovered in the graph
-    may not be matched yet, and a volatile topic's first messages would be lost to it (a
-    tracker whose image topics matched before /head/joint_states tracked its first pairs with
-    the wrong head pose)."""
+def _wait_for_subscribers(node: object, options: PlayOptions) -> bool:
     if not options.wait_for_subscribers:
         return True
-
-    def count(topic: str) -> int:
-        publisher = publishers.get(topic)
-        if publisher is not None:
-            return publisher.get_subscription_count()  # type: ignore[attr-defined]
-        return node.count_subscribers(topic)  # type: ignore[attr-defined]
-
     deadline = time.monotonic() + options.wait_timeout
     while time.monotonic() < deadline:
-        if all(count(t) >= n for t, n in options.wait_for_subscribers.items()):
+        counts = {t: node.count_subscribers(t) for t in options.wait_for_subscribers}  # type: ignore[attr-defined]
+        if all(counts[t] >= n for t, n in options.wait_for_subscribers.items()):
             return True
         time.sleep(0.05)
-    missing = [f'{t} ({count(t)}/{n})' for t, n in options.wait_for_subscribers.items()]
+    missing = [f'{t} ({node.count_subscribers(t)}/{n})'  # type: ignore[attr-defined]
+               for t, n in options.wait_for_subscribers.items()]
     sys.stderr.write(f'bag_play: timed out after {options.wait_timeout} s waiting for '
                      f'subscribers on {", ".join(missing)}\n')
     return False
