@@ -52,7 +52,8 @@ def test_blob_ends_and_bounding_box_are_those_of_every_pixel(soft: bool) -> None
         ys, xs = np.nonzero(mask >= 0.5 if soft else mask)
         cu, cv = blob.centroid
         along = (xs + (offset[0] - cu)) * blob.axis[0] + (ys + (offset[1] - cv)) * blob.axis[1]
-        assert blob.extent == (float(along.min()) - 0.5, float(along.max()) + 0.5)
+        np.testing.assert_allclose(blob.extent, (along.min() - 0.5, along.max() + 0.5),
+                                   rtol=0.0, atol=1e-9)
         assert blob.bbox == (int(xs.min()) + offset[0], int(ys.min()) + offset[1],
                              int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1))
     assert blob_from_mask(np.zeros((5, 7), np.uint8), (0, 0)) is None

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -9,7 +11,8 @@ from ts_tracker.camera_model import StereoRig
 from ts_tracker.errors import ImageError
 from ts_tracker.geometry import axis_angle_deg, quaternion_to_axis
 from ts_tracker.segmentation import ObjectColour
-from ts_tracker.tracker import StereoTracker, TrackerConfig, objects_from_mapping
+from ts_tracker.stereo import StereoConfig
+from ts_tracker.tracker import StereoTracker, TrackerConfig, _row_shift, objects_from_mapping
 
 
 @pytest.fixture
@@ -99,3 +102,41 @@ def test_objects_from_mapping_round_trip_and_errors() -> None:
         objects_from_mapping({'red': {'hsv_ranges': [[0, 100, 50]]}})
     with pytest.raises(ValueError, match='outside H'):
         ObjectColour('x', (((0, 0, 0), (200, 255, 255)),))
+
+
+def test_right_view_row_band_gives_the_poses_of_the_whole_view(render, cylinder) -> None:
+    scene = [cylinder('red', (0.0, -0.15, 0.8)), cylinder('green', (0.2, 0.1, 0.78)),
+             cylinder('blue', (-0.15, 0.25, 0.85), axis=(0.5, 0.3, 0.8), radius=0.025,
+                      height=0.2),
+             cylinder('yellow', (0.35, -0.3, 0.8))]
+    left, right = render(scene, pan=0.0, tilt=0.35)
+    # a green patch far above the objects in the right view only: outside the band
+    right[20:50, 300:330] = (60, 200, 40)
+    banded = StereoTracker(StereoRig.default(), TrackerConfig())
+    whole = StereoTracker(StereoRig.default(),
+                          replace(TrackerConfig(), stereo=StereoConfig(right_row_band=False)))
+    first, end = banded._right_rows(banded._segmenter.detect(left))
+    assert first > 50 and end - first < 240  # the patch is outside, the band is half the view
+    assert len(banded._segmenter.detect(right, (first, end)).blobs['green']) == 1
+    assert len(banded._segmenter.detect(right).blobs['green']) == 2
+    a = banded.process(0.0, left, right, 0.0, 0.35)
+    b = whole.process(0.0, left, right, 0.0, 0.35)
+    assert set(a.objects) == set(b.objects) == {'red', 'green', 'blue', 'yellow'}
+    for name in a.objects:
+        np.testing.assert_array_equal(a.objects[name].position, b.objects[name].position)
+        np.testing.assert_array_equal(a.objects[name].axis, b.objects[name].axis)
+
+
+def test_row_shift_bounds_how_far_rectification_moves_a_row() -> None:
+    rig = StereoRig.default()
+    roll = np.radians(3.0)
+    R = np.array([[np.cos(roll), -np.sin(roll), 0.0], [np.sin(roll), np.cos(roll), 0.0],
+                  [0.0, 0.0, 1.0]])
+    camera = replace(rig.left, D=np.array([-0.2, 0.05, 0.001, -0.001, 0.0]), R=R)
+    shift = _row_shift(camera)
+    assert shift > 10.0  # a 3 deg roll moves the corners' rows by about 17 px
+    rng = np.random.default_rng(4)
+    raw = rng.uniform([0.0, 0.0], [camera.width, camera.height], size=(5000, 2))
+    moved = np.abs(camera.rectify_point(raw)[:, 1] - raw[:, 1])
+    assert moved.max() <= shift + 0.05
+    assert moved.max() > shift - 1.0

@@ -255,17 +255,14 @@ def blob_from_mask(mask: NDArray, offset: tuple[int, int]) -> Blob | None:
     a0, a1 = math.cos(theta), math.sin(theta)
     if a1 > 0 or (a1 == 0 and a0 < 0):  # canonical sign: pointing up in the image
         a0, a1 = -a0, -a1
-    # the mask's pixels (weight >= 0.5) reach furthest along the axis, and span their bounding
-    # box, at the first or the last pixel of a row (the offset along the axis is linear in u)
-    inside = mask != 0 if binary else mask >= 0.5
-    ys = np.flatnonzero(inside.any(axis=1))
-    if ys.size == 0:
+    # the extent along the axis and the bounding box of the mask's pixels (weight >= 0.5)
+    inside = (mask != 0 if binary else mask >= 0.5).view(np.uint8)
+    pixels = cv2.findNonZero(inside)
+    if pixels is None:
         return None
-    first = inside.argmax(axis=1)[ys]
-    last = (inside.shape[1] - 1) - inside[:, ::-1].argmax(axis=1)[ys]
-    along = (np.stack([first, last]) + (offset[0] - cu)) * a0 + (ys + (offset[1] - cv)) * a1
-    u_min, u_max = int(first.min()), int(last.max())
-    bbox = (u_min + offset[0], int(ys[0]) + offset[1], u_max - u_min + 1, int(ys[-1] - ys[0] + 1))
+    u_min, v_min, width, height = cv2.boundingRect(pixels)
+    along = pixels.reshape(-1, 2) @ np.array([a0, a1])
+    shift = (offset[0] - cu) * a0 + (offset[1] - cv) * a1
     return Blob(
         centroid=np.array([cu, cv]),
         area=float(area),
@@ -274,8 +271,8 @@ def blob_from_mask(mask: NDArray, offset: tuple[int, int]) -> Blob | None:
         elongation=float(math.sqrt(lam_major / lam_minor)),
         major_std=float(math.sqrt(lam_major)),
         minor_std=float(math.sqrt(lam_minor)),
-        bbox=bbox,
-        extent=(float(along.min()) - 0.5, float(along.max()) + 0.5),
+        bbox=(u_min + offset[0], v_min + offset[1], width, height),
+        extent=(float(along.min()) + shift - 0.5, float(along.max()) + shift + 0.5),
     )
 
 
@@ -293,23 +290,36 @@ class ViewSegmenter:
         k = config.morphology_kernel
         self._kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)) if k > 1 else None
 
-    def detect(self, image_bgr: NDArray[np.uint8]) -> ViewDetections:
-        """Blobs of every configured object in ``image_bgr`` (H, W, 3) uint8."""
+    def detect(self, image_bgr: NDArray[np.uint8], rows: tuple[int, int] | None = None
+               ) -> ViewDetections:
+        """Blobs of every configured object in ``image_bgr`` (H, W, 3) uint8; with ``rows``
+        (first, end) only the blobs in those rows are searched (their pixels counted)."""
         if image_bgr.ndim != 3 or image_bgr.shape[2] != 3 or image_bgr.size == 0:
             raise ImageError(f'expected an (H, W, 3) colour image, got shape {image_bgr.shape}')
         s = self.config.downscale
         height, width = image_bgr.shape[:2]
-        if s > 1:
-            small = cv2.resize(image_bgr, (width // s, height // s), interpolation=cv2.INTER_AREA)
-        else:
-            small = image_bgr
-        thresholds = PlaneThresholds(cv2.cvtColor(small, cv2.COLOR_BGR2HSV))
+        # the rows searched: a band of whole coarse pixels, the same coarse pixels as the whole
+        # view's (only offered when the view's height is a multiple of the downscale)
+        band, first = image_bgr, 0
+        if rows is not None and height % s == 0:
+            first = max(rows[0] // s, 0)
+            band = image_bgr[first * s:max(min(-(-rows[1] // s), height // s), first) * s]
         out = ViewDetections()
+        if band.shape[0] == 0:
+            out.matched_px = {o.name: 0 for o in self.objects}
+            out.blobs = {o.name: [] for o in self.objects}
+            return out
+        if s > 1:
+            small = cv2.resize(band, (width // s, band.shape[0] // s),
+                               interpolation=cv2.INTER_AREA)
+        else:
+            small = band
+        thresholds = PlaneThresholds(cv2.cvtColor(small, cv2.COLOR_BGR2HSV))
         margin = self.config.roi_margin_px
         for obj in self.objects:
             mask = thresholds.mask(obj.hsv_ranges)
             out.matched_px[obj.name] = int(cv2.countNonZero(mask)) * s * s
-            contours = self._components(mask)
+            contours = self._components(mask, first)
             blobs: list[Blob] = []
             if contours:
                 # area of the coarse component (contour polygon plus its boundary pixels)
@@ -329,8 +339,10 @@ class ViewSegmenter:
             out.blobs[obj.name] = blobs
         return out
 
-    def _components(self, mask: NDArray[np.uint8]) -> Sequence[NDArray[np.int32]]:
-        """External contours (coarse pixels) of ``mask`` after opening and closing. Both are
+    def _components(self, mask: NDArray[np.uint8], first_row: int = 0
+                     ) -> Sequence[NDArray[np.int32]]:
+        """External contours (coarse pixels of the view; ``mask`` starts at its coarse row
+        ``first_row``) of ``mask`` after opening and closing. Both are
         done in the bounding box of the mask's pixels grown by more than they reach (three
         kernel radii: the box's border then only meets zeros), which gives the contours of the
         whole mask in a fraction of the time when the colour covers a small part of the view."""
@@ -344,7 +356,7 @@ class ViewSegmenter:
             box = cv2.morphologyEx(box, cv2.MORPH_OPEN, self._kernel)
             box = cv2.morphologyEx(box, cv2.MORPH_CLOSE, self._kernel)
         contours, _ = cv2.findContours(box, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE,
-                                       offset=(u0, v0))
+                                       offset=(u0, v0 + first_row))
         return contours
 
     def _cut_by_border(self, blob: Blob, width: int, height: int) -> bool:

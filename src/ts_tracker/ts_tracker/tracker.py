@@ -13,6 +13,7 @@ not elongated keep their last axis (world z until one was measured).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -148,6 +149,7 @@ class StereoTracker:
         self._last_axis: dict[str, Array] = {}
         # left rectified -> left optical frame
         self._R_optical_rect = rig.left.R.T
+        self._row_shift = _row_shift(rig.left) + _row_shift(rig.right)
 
     def with_rig(self, rig: StereoRig) -> StereoTracker:
         """A tracker with the same configuration and axis history for a new calibration."""
@@ -172,7 +174,7 @@ class StereoTracker:
                     f'{self.rig.left.width}x{self.rig.left.height}'
                 )
         views_left = self._segmenter.detect(left_bgr)
-        views_right = self._segmenter.detect(right_bgr)
+        views_right = self._segmenter.detect(right_bgr, self._right_rows(views_left))
         T_world_left = camera_poses(pan, tilt, self.config.geometry)['camera_left']
         R_world_rect = T_world_left[:3, :3] @ self._R_optical_rect
         objects: dict[str, ObjectPose] = {}
@@ -219,6 +221,32 @@ class StereoTracker:
             self._last_axis[obj.name] = axis
             objects[obj.name] = ObjectPose(position, axis, axis_to_quaternion(axis), measured)
         return FrameResult(stamp, objects, missing)
+
+
+    def _right_rows(self, views_left: ViewDetections) -> tuple[int, int] | None:
+        """The raw rows (first, end) of the right view that can hold a blob matching one of
+        the left view's, or None (the whole view). A rectified rig images a point on the same
+        rectified row in both views; raw rows differ from rectified ones by at most
+        ``_row_shift`` summed over the views, and matched centroids by the epipolar tolerance."""
+        stereo = self.config.stereo
+        blobs = [b for found in views_left.blobs.values() for b in found]
+        if not stereo.right_row_band or not blobs:
+            return None
+        top = min(b.bbox[1] for b in blobs)
+        bottom = max(b.bbox[1] + b.bbox[3] for b in blobs)
+        # plus two coarse pixels for the coarse components' rounding and morphology
+        widen = (self._row_shift + stereo.epipolar_tolerance_px + 2.0
+                 + 2.0 * stereo.epipolar_fraction * max(b.minor_std for b in blobs)
+                 + 2 * self.config.segmentation.downscale)
+        return max(math.floor(top - widen), 0), math.ceil(bottom + widen)
+
+
+def _row_shift(camera: PinholeCamera, step_px: int = 8) -> float:
+    """The most that rectification moves a raw pixel's row (px), over a grid of the image."""
+    u, v = np.meshgrid(np.arange(0, camera.width + 1, step_px, dtype=float),
+                       np.arange(0, camera.height + 1, step_px, dtype=float))
+    raw = np.column_stack([u.ravel(), v.ravel()])
+    return float(np.abs(camera.rectify_point(raw)[:, 1] - raw[:, 1]).max())
 
 
 def _rectified(camera: PinholeCamera, views: ViewDetections, names: Sequence[str]
