@@ -110,9 +110,9 @@ class SilhouetteMoments(NamedTuple):
 
 # per view (left, right), the rows of the weighted triangle sums (see ShapePrior._moments) that
 # hold sum u, sum v, sum u^2, sum v^2, sum u v over the triangles' vertices ...
-_LINEAR_ROWS = np.array([[0, 2, 3, 11, 5], [1, 2, 7, 11, 8]])
+_LINEAR_ROWS = np.array([[0, 2, 3, 5, 6], [1, 2, 4, 5, 7]])
 # ... and (sum u)^2, (sum v)^2, (sum u)(sum v)
-_SQUARED_ROWS = np.array([[12, 20, 14], [16, 20, 17]])
+_SQUARED_ROWS = np.array([[8, 10, 11], [9, 10, 12]])
 _VIEWS = np.arange(2)[:, None]
 
 
@@ -225,8 +225,9 @@ class ShapePrior:
         uv = image[:3] / np.maximum(image[3], 1e-6)
         # per triangle, view and yaw: sums of the coordinates, of their squares and products
         # over the triangle's vertices, and edge vectors (one matrix product for all)
-        per_vertex = np.concatenate([uv, (uv[:, None] * uv[None]).reshape(9, -1)])
-        sums = (per_vertex.reshape(12 * k, count) @ self._tables).reshape(12, k, 3 * n)
+        # rows u_l, u_r, v, u_l^2, u_r^2, v^2, u_l v, u_r v (the products the moments use)
+        per_vertex = np.concatenate([uv, uv * uv, uv[:2] * uv[2]])
+        sums = (per_vertex.reshape(8 * k, count) @ self._tables).reshape(8, k, 3 * n)
         first, edge1, edge2 = sums[..., :n], sums[:3, :, n:2 * n], sums[:3, :, 2 * n:]
         # front-facing area of each triangle in each view (2, K, T) by the shoelace formula; a
         # triangle counter-clockwise about its outward normal faces the camera when its image
@@ -235,9 +236,10 @@ class ShapePrior:
         w = np.maximum(0.5 * (edge2[:2] * edge1[2] - edge1[:2] * edge2[2]), 0.0)
         # a triangle's first moments are area * sum / 3, its second ones area * (sum of
         # squares + sum^2) / 12 (for u v: sum of products + sum_u sum_v)
-        squares = (first[:3, None] * first[None, :3]).reshape(9, k, n)
+        sum_uv = first[:3]
+        squares = np.concatenate([sum_uv * sum_uv, sum_uv[:2] * sum_uv[2]])
         weighted = np.matmul(np.concatenate([first, squares]).transpose(1, 0, 2),
-                             w.transpose(1, 2, 0))  # (K, 21, 2): sum over the triangles
+                             w.transpose(1, 2, 0))  # (K, 13, 2): sum over the triangles
         moments = weighted[:, _LINEAR_ROWS, _VIEWS].transpose(1, 2, 0)  # (2, 5, K)
         moments[:, 2:] += weighted[:, _SQUARED_ROWS, _VIEWS].transpose(1, 2, 0)
         area = np.maximum(w.sum(-1), 1e-9)
