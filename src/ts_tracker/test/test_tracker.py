@@ -12,7 +12,7 @@ from ts_tracker.errors import ImageError
 from ts_tracker.geometry import axis_angle_deg, quaternion_to_axis
 from ts_tracker.segmentation import ObjectColour
 from ts_tracker.stereo import StereoConfig
-from ts_tracker.tracker import StereoTracker, TrackerConfig, _row_shift, objects_from_mapping
+from ts_tracker.tracker import StereoTracker, TrackerConfig, _shift, objects_from_mapping
 
 
 @pytest.fixture
@@ -104,22 +104,25 @@ def test_objects_from_mapping_round_trip_and_errors() -> None:
         ObjectColour('x', (((0, 0, 0), (200, 255, 255)),))
 
 
-def test_right_view_row_band_gives_the_poses_of_the_whole_view(render, cylinder) -> None:
+def test_right_view_search_window_gives_the_poses_of_the_whole_view(render, cylinder) -> None:
     scene = [cylinder('red', (0.0, -0.15, 0.8)), cylinder('green', (0.2, 0.1, 0.78)),
              cylinder('blue', (-0.15, 0.25, 0.85), axis=(0.5, 0.3, 0.8), radius=0.025,
                       height=0.2),
              cylinder('yellow', (0.35, -0.3, 0.8))]
     left, right = render(scene, pan=0.0, tilt=0.35)
-    # a green patch far above the objects in the right view only: outside the band
+    # green patches in the right view only: far above the objects, and right of where any
+    # of them can be seen (a negative disparity)
     right[20:50, 300:330] = (60, 200, 40)
-    banded = StereoTracker(StereoRig.default(), TrackerConfig())
-    whole = StereoTracker(StereoRig.default(),
-                          replace(TrackerConfig(), stereo=StereoConfig(right_row_band=False)))
-    first, end = banded._right_rows(banded._segmenter.detect(left))
-    assert first > 50 and end - first < 240  # the patch is outside, the band is half the view
-    assert len(banded._segmenter.detect(right, (first, end)).blobs['green']) == 1
-    assert len(banded._segmenter.detect(right).blobs['green']) == 2
-    a = banded.process(0.0, left, right, 0.0, 0.35)
+    right[300:330, 600:630] = (60, 200, 40)
+    windowed = StereoTracker(StereoRig.default(), TrackerConfig())
+    whole = StereoTracker(StereoRig.default(), replace(
+        TrackerConfig(), stereo=StereoConfig(right_search_window=False)))
+    window = windowed._right_window(windowed._segmenter.detect(left))
+    # the patches are outside and the window is a fraction of the view: the test tests it
+    assert window[0] > 50 and window[1] - window[0] < 240 and window[3] < 600
+    assert len(windowed._segmenter.detect(right, window).blobs['green']) == 1
+    assert len(windowed._segmenter.detect(right).blobs['green']) == 3
+    a = windowed.process(0.0, left, right, 0.0, 0.35)
     b = whole.process(0.0, left, right, 0.0, 0.35)
     assert set(a.objects) == set(b.objects) == {'red', 'green', 'blue', 'yellow'}
     for name in a.objects:
@@ -127,16 +130,16 @@ def test_right_view_row_band_gives_the_poses_of_the_whole_view(render, cylinder)
         np.testing.assert_array_equal(a.objects[name].axis, b.objects[name].axis)
 
 
-def test_row_shift_bounds_how_far_rectification_moves_a_row() -> None:
+def test_shift_bounds_how_far_rectification_moves_a_pixel() -> None:
     rig = StereoRig.default()
     roll = np.radians(3.0)
     R = np.array([[np.cos(roll), -np.sin(roll), 0.0], [np.sin(roll), np.cos(roll), 0.0],
                   [0.0, 0.0, 1.0]])
     camera = replace(rig.left, D=np.array([-0.2, 0.05, 0.001, -0.001, 0.0]), R=R)
-    shift = _row_shift(camera)
-    assert shift > 10.0  # a 3 deg roll moves the corners' rows by about 17 px
+    shift = np.array(_shift(camera))[::-1]  # (columns, rows)
+    assert shift.min() > 10.0  # a 3 deg roll moves the corners by about 17 px
     rng = np.random.default_rng(4)
     raw = rng.uniform([0.0, 0.0], [camera.width, camera.height], size=(5000, 2))
-    moved = np.abs(camera.rectify_point(raw)[:, 1] - raw[:, 1])
-    assert moved.max() <= shift + 0.05
-    assert moved.max() > shift - 1.0
+    moved = np.abs(camera.rectify_point(raw) - raw).max(axis=0)
+    assert np.all(moved <= shift + 0.05)
+    assert np.all(moved > shift - 1.0)

@@ -48,8 +48,8 @@ _DESCRIPTIONS = {
     'stereo.axis_end_px': 'assumed error of the blob (moment) ends along the axis (px)',
     'stereo.axis_elevation_std_deg': 'assumed error of an axis tilt towards the camera (deg); a '
                                      'bottle prior averages its centroid offsets over it',
-    'stereo.right_row_band': 'search the right view only on the rows that can match a left blob '
-                              '(faster; false: the whole view)',
+    'stereo.right_search_window': 'search the right view only where a blob can match a left one '
+                                   '(rows, disparities; faster; false: the whole view)',
     'saliency.window_s': 'sliding window of the saliency variances (s)',
     'saliency.time_constant_s': 'recency weighting time constant inside the window (s)',
     'saliency.detrend': 'variances about the straight-line fit (shaking counts, transport less)',

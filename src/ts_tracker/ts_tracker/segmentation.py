@@ -290,27 +290,30 @@ class ViewSegmenter:
         k = config.morphology_kernel
         self._kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)) if k > 1 else None
 
-    def detect(self, image_bgr: NDArray[np.uint8], rows: tuple[int, int] | None = None
-               ) -> ViewDetections:
-        """Blobs of every configured object in ``image_bgr`` (H, W, 3) uint8; with ``rows``
-        (first, end) only the blobs in those rows are searched (their pixels counted)."""
+    def detect(self, image_bgr: NDArray[np.uint8],
+               window: tuple[int, int, int, int] | None = None) -> ViewDetections:
+        """Blobs of every configured object in ``image_bgr`` (H, W, 3) uint8; with ``window``
+        (first row, end row, first column, end column) only the blobs inside it are searched
+        (and its pixels counted)."""
         if image_bgr.ndim != 3 or image_bgr.shape[2] != 3 or image_bgr.size == 0:
             raise ImageError(f'expected an (H, W, 3) colour image, got shape {image_bgr.shape}')
         s = self.config.downscale
         height, width = image_bgr.shape[:2]
-        # the rows searched: a band of whole coarse pixels, the same coarse pixels as the whole
-        # view's (only offered when the view's height is a multiple of the downscale)
-        band, first = image_bgr, 0
-        if rows is not None and height % s == 0:
-            first = max(rows[0] // s, 0)
-            band = image_bgr[first * s:max(min(-(-rows[1] // s), height // s), first) * s]
+        # the window in whole coarse pixels, the same coarse pixels as the whole view's (so only
+        # when the view's size is a multiple of the downscale)
+        band, first_row, first_col = image_bgr, 0, 0
+        if window is not None and height % s == 0 and width % s == 0:
+            first_row, first_col = max(window[0] // s, 0), max(window[2] // s, 0)
+            end_row = max(min(-(-window[1] // s), height // s), first_row)
+            end_col = max(min(-(-window[3] // s), width // s), first_col)
+            band = image_bgr[first_row * s:end_row * s, first_col * s:end_col * s]
         out = ViewDetections()
-        if band.shape[0] == 0:
+        if band.size == 0:
             out.matched_px = {o.name: 0 for o in self.objects}
             out.blobs = {o.name: [] for o in self.objects}
             return out
         if s > 1:
-            small = cv2.resize(band, (width // s, band.shape[0] // s),
+            small = cv2.resize(band, (band.shape[1] // s, band.shape[0] // s),
                                interpolation=cv2.INTER_AREA)
         else:
             small = band
@@ -319,7 +322,7 @@ class ViewSegmenter:
         for obj in self.objects:
             mask = thresholds.mask(obj.hsv_ranges)
             out.matched_px[obj.name] = int(cv2.countNonZero(mask)) * s * s
-            contours = self._components(mask, first)
+            contours = self._components(mask, (first_col, first_row))
             blobs: list[Blob] = []
             if contours:
                 # area of the coarse component (contour polygon plus its boundary pixels)
@@ -339,10 +342,10 @@ class ViewSegmenter:
             out.blobs[obj.name] = blobs
         return out
 
-    def _components(self, mask: NDArray[np.uint8], first_row: int = 0
+    def _components(self, mask: NDArray[np.uint8], origin: tuple[int, int] = (0, 0)
                      ) -> Sequence[NDArray[np.int32]]:
-        """External contours (coarse pixels of the view; ``mask`` starts at its coarse row
-        ``first_row``) of ``mask`` after opening and closing. Both are
+        """External contours (coarse pixels of the view, whose pixel ``origin`` (u, v) is the
+        mask's first) of ``mask`` after opening and closing. Both are
         done in the bounding box of the mask's pixels grown by more than they reach (three
         kernel radii: the box's border then only meets zeros), which gives the contours of the
         whole mask in a fraction of the time when the colour covers a small part of the view."""
@@ -356,7 +359,7 @@ class ViewSegmenter:
             box = cv2.morphologyEx(box, cv2.MORPH_OPEN, self._kernel)
             box = cv2.morphologyEx(box, cv2.MORPH_CLOSE, self._kernel)
         contours, _ = cv2.findContours(box, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE,
-                                       offset=(u0, v0 + first_row))
+                                       offset=(u0 + origin[0], v0 + origin[1]))
         return contours
 
     def _cut_by_border(self, blob: Blob, width: int, height: int) -> bool:

@@ -32,8 +32,8 @@ class StereoConfig:
     extent), working depth range (m), the largest left/right area ratio, and the assumed pixel
     errors that weight the two axis cues: ``axis_line_px`` of the image axis line across its
     direction at the blob ends, ``axis_end_px`` of the blob ends along it. With
-    ``right_row_band`` the right view is searched only on the rows where a blob can match one
-    of the left view's (faster; the same pairs)."""
+    ``right_search_window`` the right view is searched only where a blob can match one of the
+    left view's (rows and disparities; faster, the same pairs)."""
 
     epipolar_tolerance_px: float = 3.0
     epipolar_fraction: float = 0.25
@@ -43,7 +43,7 @@ class StereoConfig:
     axis_line_px: float = 0.05
     axis_end_px: float = 0.15
     axis_elevation_std_deg: float = 8.0
-    right_row_band: bool = True
+    right_search_window: bool = True
 
     def __post_init__(self) -> None:
         if self.epipolar_tolerance_px <= 0.0 or not (0.0 < self.min_depth_m < self.max_depth_m):
@@ -145,6 +145,7 @@ class StereoMatcher:
         self.config = config
         self._disparity_min = rig.left.fx * rig.baseline / config.max_depth_m
         self._disparity_max = rig.left.fx * rig.baseline / config.min_depth_m
+        self.disparity_range = (self._disparity_min, self._disparity_max)
 
     def match(
         self, left: list[RectifiedBlob], right: list[RectifiedBlob], min_elongation: float,

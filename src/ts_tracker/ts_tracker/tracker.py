@@ -149,7 +149,8 @@ class StereoTracker:
         self._last_axis: dict[str, Array] = {}
         # left rectified -> left optical frame
         self._R_optical_rect = rig.left.R.T
-        self._row_shift = _row_shift(rig.left) + _row_shift(rig.right)
+        (rows_left, cols_left), (rows_right, cols_right) = _shift(rig.left), _shift(rig.right)
+        self._shift = (rows_left + rows_right, cols_left + cols_right)
 
     def with_rig(self, rig: StereoRig) -> StereoTracker:
         """A tracker with the same configuration and axis history for a new calibration."""
@@ -174,7 +175,7 @@ class StereoTracker:
                     f'{self.rig.left.width}x{self.rig.left.height}'
                 )
         views_left = self._segmenter.detect(left_bgr)
-        views_right = self._segmenter.detect(right_bgr, self._right_rows(views_left))
+        views_right = self._segmenter.detect(right_bgr, self._right_window(views_left))
         T_world_left = camera_poses(pan, tilt, self.config.geometry)['camera_left']
         R_world_rect = T_world_left[:3, :3] @ self._R_optical_rect
         objects: dict[str, ObjectPose] = {}
@@ -223,30 +224,40 @@ class StereoTracker:
         return FrameResult(stamp, objects, missing)
 
 
-    def _right_rows(self, views_left: ViewDetections) -> tuple[int, int] | None:
-        """The raw rows (first, end) of the right view that can hold a blob matching one of
-        the left view's, or None (the whole view). A rectified rig images a point on the same
-        rectified row in both views; raw rows differ from rectified ones by at most
-        ``_row_shift`` summed over the views, and matched centroids by the epipolar tolerance."""
+    def _right_window(self, views_left: ViewDetections) -> tuple[int, int, int, int] | None:
+        """The raw rows and columns (first row, end row, first column, end column) of the right
+        view that can hold a blob matching one of the left view's, or None (the whole view). A
+        rectified rig images a point on the same rectified row in both views, and in the right
+        view by its disparity (in the matcher's range, from the working depths) further left;
+        raw pixels differ from rectified ones by at most ``_shift`` (rows, columns) summed over
+        the views, and matched centroids' rows by the epipolar tolerance."""
         stereo = self.config.stereo
         blobs = [b for found in views_left.blobs.values() for b in found]
-        if not stereo.right_row_band or not blobs:
+        if not stereo.right_search_window or not blobs:
             return None
         top = min(b.bbox[1] for b in blobs)
         bottom = max(b.bbox[1] + b.bbox[3] for b in blobs)
-        # plus two coarse pixels for the coarse components' rounding and morphology
-        widen = (self._row_shift + stereo.epipolar_tolerance_px + 2.0
-                 + 2.0 * stereo.epipolar_fraction * max(b.minor_std for b in blobs)
-                 + 2 * self.config.segmentation.downscale)
-        return max(math.floor(top - widen), 0), math.ceil(bottom + widen)
+        left = min(b.bbox[0] for b in blobs)
+        right = max(b.bbox[0] + b.bbox[2] for b in blobs)
+        # plus two coarse pixels for the coarse components' rounding and morphology, and 4 px
+        # for an object's points beyond its centroid's depth
+        spare = 2.0 + 2 * self.config.segmentation.downscale
+        rows = (self._shift[0] + stereo.epipolar_tolerance_px + spare
+                + 2.0 * stereo.epipolar_fraction * max(b.minor_std for b in blobs))
+        cols = self._shift[1] + spare + 4.0
+        return (max(math.floor(top - rows), 0), math.ceil(bottom + rows),
+                max(math.floor(left - self._matcher.disparity_range[1] - cols), 0),
+                math.ceil(right - self._matcher.disparity_range[0] + cols))
 
 
-def _row_shift(camera: PinholeCamera, step_px: int = 8) -> float:
-    """The most that rectification moves a raw pixel's row (px), over a grid of the image."""
+def _shift(camera: PinholeCamera, step_px: int = 8) -> tuple[float, float]:
+    """The most that rectification moves a raw pixel's row and column (px), over a grid of
+    the image."""
     u, v = np.meshgrid(np.arange(0, camera.width + 1, step_px, dtype=float),
                        np.arange(0, camera.height + 1, step_px, dtype=float))
     raw = np.column_stack([u.ravel(), v.ravel()])
-    return float(np.abs(camera.rectify_point(raw)[:, 1] - raw[:, 1]).max())
+    moved = np.abs(camera.rectify_point(raw) - raw).max(axis=0)
+    return float(moved[1]), float(moved[0])
 
 
 def _rectified(camera: PinholeCamera, views: ViewDetections, names: Sequence[str]
