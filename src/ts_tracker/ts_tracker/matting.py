@@ -34,7 +34,6 @@ from numpy.typing import NDArray
 # F and B must differ by this much (8-bit RGB distance squared, here of colours / 255) for alpha
 # to be estimated; nearer colours keep the soft membership
 _MIN_CONTRAST2 = (30.0 / 255.0) ** 2
-_ONES = np.ones(3)
 # BGR -> Y, Cb, Cr (BT.601, JPEG's)
 _BGR_TO_YCC = np.array([[0.114, 0.587, 0.299],
                         [0.5, -0.331264, -0.168736],
@@ -59,24 +58,27 @@ def linear_coverage(
     if band.size == 0:
         return weights
     outer ^= 1  # now the background
-    # box sums of [colour, 255] over the core's and the background's pixels
+    # box sums of [colour, 255] over the core's and the background's pixels, per band pixel;
+    # the arithmetic below runs channel-major (4, n) in float32 (the coverage's own precision),
+    # which numpy vectorises far better than (n, 3) rows
     bgra = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2BGRA)
     size = (2 * window_px + 1, 2 * window_px + 1)
     core_sums, background_sums = (
-        np.take(cv2.boxFilter(cv2.bitwise_and(bgra, bgra, mask=mask), cv2.CV_32F, size,
-                              normalize=False, borderType=cv2.BORDER_CONSTANT).reshape(-1, 4),
-                band, axis=0)
+        np.ascontiguousarray(np.take(
+            cv2.boxFilter(cv2.bitwise_and(bgra, bgra, mask=mask), cv2.CV_32F, size,
+                          normalize=False, borderType=cv2.BORDER_CONSTANT).reshape(-1, 4),
+            band, axis=0).T)
         for mask in (inner, outer))
     # the colours scaled by 1/255 (the count channel sums 255 per pixel)
-    F = core_sums[:, :3] / np.maximum(core_sums[:, 3:], 1e-3)
-    B = background_sums[:, :3] / np.maximum(background_sums[:, 3:], 1e-3)
+    F = core_sums[:3] / np.maximum(core_sums[3], 1e-3)
+    B = background_sums[:3] / np.maximum(background_sums[3], 1e-3)
     d = F - B
-    d_weighted = d @ colour_metric(chroma_weight)
-    colour = np.take(image_bgr.reshape(-1, 3), band, axis=0) * (1.0 / 255.0)
-    # row-wise dot products as products with ones: numpy's sum over a 3-long last axis is slow
-    alpha = (((colour - B) * d_weighted) @ _ONES) / np.maximum((d * d_weighted) @ _ONES, 1e-12)
-    usable = ((core_sums[:, 3] > 127.5) & (background_sums[:, 3] > 127.5)
-              & ((d * d) @ _ONES >= _MIN_CONTRAST2))
+    d_weighted = _metric32(chroma_weight) @ d
+    colour = np.ascontiguousarray(np.take(image_bgr.reshape(-1, 3), band, axis=0).T)
+    colour_minus_B = colour * np.float32(1.0 / 255.0) - B
+    alpha = (colour_minus_B * d_weighted).sum(0) / np.maximum((d * d_weighted).sum(0), 1e-12)
+    usable = ((np.minimum(core_sums[3], background_sums[3]) > 127.5)
+              & ((d * d).sum(0) >= _MIN_CONTRAST2))
     out = inner.astype(np.float32)
     np.put(out, band, np.where(usable, np.clip(alpha, 0.0, 1.0), np.take(weights, band)))
     return out
@@ -86,6 +88,11 @@ def linear_coverage(
 def colour_metric(chroma_weight: float) -> NDArray[np.float64]:
     """(3, 3) metric W on BGR differences: d^T W d = dY^2 + chroma_weight (dCb^2 + dCr^2)."""
     return _BGR_TO_YCC.T @ np.diag([1.0, chroma_weight, chroma_weight]) @ _BGR_TO_YCC
+
+
+@functools.lru_cache(maxsize=8)
+def _metric32(chroma_weight: float) -> NDArray[np.float32]:
+    return colour_metric(chroma_weight).astype(np.float32)
 
 
 @functools.lru_cache(maxsize=8)
