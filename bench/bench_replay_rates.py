@@ -70,7 +70,7 @@ def replay(graph: RosGraph, bag: Path, rate: float, n_demos: int) -> dict:
         executor.spin_once(timeout_sec=0.05)
     t0 = time.monotonic()
     play = graph.start('play', 'bag_play', str(bag), '--rate', f'{rate:g}', '--topics', *INPUTS,
-                       '--wait-for-subscribers', INPUTS[0])
+                       '--wait-for-subscribers', *INPUTS)
     try:
         while play.alive() and time.monotonic() - t0 < 300:
             executor.spin_once(timeout_sec=0.05)

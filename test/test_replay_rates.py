@@ -78,8 +78,10 @@ def _replay(ros_graph, rate: str) -> tuple[int, list[str] | None]:
     try:
         spin(10.0, until=lambda: node.count_publishers('/tracker/objects') > 0)
         spin(1.0)  # matched with the tracker before the first image
+        # a subscriber on every input first (as experiment.sh): a volatile topic's messages
+        # published before its subscriber matched are lost, e.g. the first head states
         play = ros_graph.start('play', 'bag_play', str(BAG), '--rate', rate, '--topics', *INPUTS,
-                               '--wait-for-subscribers', INPUTS[0])
+                               '--wait-for-subscribers', *INPUTS)
         spin(60.0, until=lambda: not play.alive())
         assert ros_graph.wait_exit('play', timeout=5) == 0, play.log()
         pool = ros_graph.processes['pool']
