@@ -110,8 +110,14 @@ def tracker_bins(bag: Path, flat: dict, label: str) -> None:
         tilt = math.degrees(math.acos(min(1.0, abs(float(axis[2])))))
         error = axis_angle_deg(pose.axis, axis) if pose.axis_measured else math.nan
         sight = p - poses['camera_left'][:3, 3]
-        along = float((pose.position - p) @ sight) / float(np.linalg.norm(sight))
-        rows.append((tilt, float(np.linalg.norm(pose.position - p)), error, along))
+        sight = sight / float(np.linalg.norm(sight))
+        along = float((pose.position - p) @ sight)
+        # elevation: the axis' tilt towards the camera (the component the baseline hides when
+        # the axis lies along it)
+        measured = pose.axis if float(pose.axis @ axis) >= 0.0 else -pose.axis
+        elevation = (math.degrees(math.asin(float(np.clip(axis @ sight, -1.0, 1.0)))),
+                     math.degrees(math.asin(float(np.clip(measured @ sight, -1.0, 1.0)))))
+        rows.append((tilt, float(np.linalg.norm(pose.position - p)), error, along, *elevation))
     table = np.array(rows)
     print(f'tracker, {label}:')
     for lo, hi in ((0.0, 60.0), (60.0, 90.1), (0.0, 90.1)):
@@ -124,6 +130,21 @@ def tracker_bins(bag: Path, flat: dict, label: str) -> None:
               f'sight {1e3 * sel[:, 3].mean():+.1f} +- {1e3 * sel[:, 3].std():.1f} mm), axis error '
               f'med / p95 / max {np.median(axes):.2f} / {np.percentile(axes, 95):.2f} / '
               f'{axes.max():.2f} deg')
+    tipped = table[(table[:, 0] >= 60.0) & np.isfinite(table[:, 2])]
+    if len(tipped) > 2:
+        true_el, measured_el = tipped[:, 4], tipped[:, 5]
+        el_error = measured_el - true_el
+        off_elevation = np.sqrt(np.maximum(tipped[:, 2] ** 2 - el_error ** 2, 0.0))
+        wrong = tipped[:, 2] > 3.0
+        flipped = wrong & (np.sign(true_el) != np.sign(measured_el))
+        slope = np.polyfit(el_error, 1e3 * tipped[:, 3], 1)[0]
+        print(f'  tipped, elevation (true {true_el.min():+.1f} to {true_el.max():+.1f} deg): '
+              f'error {el_error.mean():+.2f} +- {el_error.std():.2f} deg, the rest of the axis '
+              f'error p95 {np.percentile(off_elevation, 95):.2f} deg; of {int(wrong.sum())} '
+              f'frames with an axis error > 3 deg {int(flipped.sum())} have the elevation\'s '
+              f'sign flipped; error along the line of sight {slope:+.2f} mm per deg of '
+              f'elevation error (correlation '
+              f'{np.corrcoef(el_error, tipped[:, 3])[0, 1]:+.2f})')
 
 
 def render_frames(mode: str, poses: int, seed: int = 3) -> Iterator[Frame]:
