@@ -66,7 +66,7 @@ def test_object_in_one_view_only_is_not_reported(tracker, render, cylinder) -> N
     right[:] = 120
     result = tracker.process(0.0, left, right, 0.0, 0.3)
     assert 'red' not in result.objects
-    assert 'right' in result.missing['red']
+    assert result.missing['red'] == "no blob in the right view's search window"
     assert result.missing['green'] == 'colour matches nothing in both views'
 
 
@@ -122,6 +122,11 @@ def test_right_view_search_window_gives_the_poses_of_the_whole_view(render, cyli
     assert window[0] > 50 and window[1] - window[0] < 240 and window[3] < 600
     assert len(windowed._segmenter.detect(right, window).blobs['green']) == 1
     assert len(windowed._segmenter.detect(right).blobs['green']) == 3
+    # and one across the window's top edge: cut by the window, so not a candidate (its part
+    # inside would have a centroid on the objects' rows)
+    right[window[0] - 12:window[0] + 10, 40:70] = (60, 200, 40)
+    detections = windowed._segmenter.detect(right, window)
+    assert len(detections.blobs['green']) == 1 and detections.cut_by_window['green'] == 1
     a = windowed.process(0.0, left, right, 0.0, 0.35)
     b = whole.process(0.0, left, right, 0.0, 0.35)
     assert set(a.objects) == set(b.objects) == {'red', 'green', 'blue', 'yellow'}

@@ -147,6 +147,7 @@ class ViewDetections:
     blobs: dict[str, list[Blob]] = field(default_factory=dict)
     matched_px: dict[str, int] = field(default_factory=dict)
     cut_by_border: dict[str, int] = field(default_factory=dict)
+    cut_by_window: dict[str, int] = field(default_factory=dict)
 
 
 def to_hsv(image_bgr: NDArray[np.uint8]) -> NDArray[np.uint8]:
@@ -276,6 +277,17 @@ def blob_from_mask(mask: NDArray, offset: tuple[int, int]) -> Blob | None:
     )
 
 
+def _reaches(contour: NDArray[np.int32], edges: tuple[int | None, ...]) -> bool:
+    """Whether ``contour``'s bounding box reaches any of the edges (first column, first row,
+    end column, end row; None: no such edge)."""
+    u, v, w, h = cv2.boundingRect(contour)
+    first_col, first_row, end_col, end_row = edges
+    return ((first_col is not None and u <= first_col)
+            or (first_row is not None and v <= first_row)
+            or (end_col is not None and u + w >= end_col)
+            or (end_row is not None and v + h >= end_row))
+
+
 class ViewSegmenter:
     """Detects the configured objects' blobs in one BGR view; reuses its buffers between calls."""
 
@@ -318,6 +330,11 @@ class ViewSegmenter:
         else:
             small = band
         thresholds = PlaneThresholds(cv2.cvtColor(small, cv2.COLOR_BGR2HSV))
+        # the window's edges inside the view (coarse pixels): a component that reaches one is
+        # cut by the window, its centroid is not the blob's, so it is not a candidate
+        inner_edges = (first_col if first_col > 0 else None, first_row if first_row > 0 else None,
+                       first_col + small.shape[1] if band.shape[1] < width else None,
+                       first_row + small.shape[0] if band.shape[0] < height else None)
         margin = self.config.roi_margin_px
         for obj in self.objects:
             mask = thresholds.mask(obj.hsv_ranges)
@@ -330,6 +347,9 @@ class ViewSegmenter:
                 areas *= s * s
                 for i in np.argsort(-areas)[: self.config.max_candidates]:
                     if not (obj.min_area_px <= areas[i] <= obj.max_area_px):
+                        continue
+                    if band is not image_bgr and _reaches(contours[i], inner_edges):
+                        out.cut_by_window[obj.name] = out.cut_by_window.get(obj.name, 0) + 1
                         continue
                     blob = self._refine(image_bgr, obj, contours[i], margin)
                     if blob is None or not (obj.min_area_px <= blob.area <= obj.max_area_px):

@@ -175,7 +175,8 @@ class StereoTracker:
                     f'{self.rig.left.width}x{self.rig.left.height}'
                 )
         views_left = self._segmenter.detect(left_bgr)
-        views_right = self._segmenter.detect(right_bgr, self._right_window(views_left))
+        window = self._right_window(views_left)
+        views_right = self._segmenter.detect(right_bgr, window)
         T_world_left = camera_poses(pan, tilt, self.config.geometry)['camera_left']
         R_world_rect = T_world_left[:3, :3] @ self._R_optical_rect
         objects: dict[str, ObjectPose] = {}
@@ -193,6 +194,13 @@ class StereoTracker:
                 matched = views_left.matched_px[obj.name] + views_right.matched_px[obj.name]
                 cut = (views_left.cut_by_border.get(obj.name, 0)
                        + views_right.cut_by_border.get(obj.name, 0))
+                if bl and views_right.cut_by_window.get(obj.name):
+                    # only a blob that crosses the right view's search window: off the rows
+                    missing[obj.name] = 'no epipolar-consistent blob pair'
+                    continue
+                if bl and window is not None and views_right.matched_px[obj.name] == 0:
+                    missing[obj.name] = "no blob in the right view's search window"
+                    continue
                 if matched == 0:
                     reason = 'colour matches nothing'
                 elif cut:
@@ -222,7 +230,6 @@ class StereoTracker:
             self._last_axis[obj.name] = axis
             objects[obj.name] = ObjectPose(position, axis, axis_to_quaternion(axis), measured)
         return FrameResult(stamp, objects, missing)
-
 
     def _right_window(self, views_left: ViewDetections) -> tuple[int, int, int, int] | None:
         """The raw rows and columns (first row, end row, first column, end column) of the right
