@@ -176,10 +176,12 @@ class BottlePrior:
         out = total[..., 1:] / np.maximum(total[..., :1], 1e-9) - projected[:, None]
         return out
 
-    def averaged_offsets(self, centre: Array, axis: Array) -> Array:
+    def averaged_offsets(self, centre: Array, axis: Array, elevation_std: float | None = None
+                         ) -> Array:
         """The offsets (2, 2) averaged over the axis' elevation towards the camera (Gaussian,
-        ``elevation_std``) about ``axis``."""
-        if self.elevation_std == 0.0:
+        ``elevation_std`` rad, by default the prior's) about ``axis``."""
+        std = self.elevation_std if elevation_std is None else elevation_std
+        if std == 0.0:
             return self.offsets(centre, axis[None])[:, 0]
         sight = centre / np.linalg.norm(centre)
         across = axis - float(axis @ sight) * sight
@@ -188,13 +190,13 @@ class BottlePrior:
             return self.offsets(centre, axis[None])[:, 0]
         across /= norm
         elevation = math.atan2(float(axis @ sight), float(axis @ across))
-        phi = np.clip(elevation + self.elevation_std * _NODES, -MAX_ELEVATION, MAX_ELEVATION)
+        phi = np.clip(elevation + std * _NODES, -MAX_ELEVATION, MAX_ELEVATION)
         axes = np.cos(phi)[:, None] * across + np.sin(phi)[:, None] * sight
         return np.einsum('k,vkc->vc', _WEIGHTS, self.offsets(centre, axes))
 
     # -- correction ------------------------------------------------------------------------------
     def correct(self, centroid_left: Array, centroid_right: Array, axis: Array, centre: Array,
-                iterations: int = 1) -> Array:
+                iterations: int = 1, elevation_std: float | None = None) -> Array:
         """The reference point (3,) in the left rectified frame from the observed rectified
         centroids (2,) of both views, the measured unit ``axis`` (3,) pointing from the bottom
         to the top, and the plain triangulation ``centre`` (3,). An axis within 50 deg of the
@@ -205,7 +207,7 @@ class BottlePrior:
         uv_left = np.asarray(centroid_left, float)
         uv_right = np.asarray(centroid_right, float)
         for _ in range(iterations):
-            bias = self.averaged_offsets(centre, axis)
+            bias = self.averaged_offsets(centre, axis, elevation_std)
             centre = self.rig.points_from_rectified(uv_left - bias[0], uv_right - bias[1])[0]
         return centre
 

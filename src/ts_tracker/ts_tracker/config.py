@@ -48,6 +48,11 @@ _DESCRIPTIONS = {
     'stereo.axis_end_px': 'assumed error of the blob (moment) ends along the axis (px)',
     'stereo.axis_elevation_std_deg': 'assumed error of an axis tilt towards the camera (deg); a '
                                      'bottle prior averages its centroid offsets over it',
+    'stereo.end_ellipse_max_deg': 'a bottle axis within this angle of the epipolar plane gets '
+                                   'its elevation from both views\' bottom-end ellipses (deg; '
+                                   '0: never)',
+    'stereo.end_ellipse_elevation_std_deg': 'assumed error of an elevation from the end '
+                                             'ellipses (deg); the bottle prior averages over it',
     'stereo.right_search_window': 'search the right view only where a blob can match a left one '
                                    '(rows, disparities; faster; false: the whole view)',
     'saliency.window_s': 'sliding window of the saliency variances (s)',

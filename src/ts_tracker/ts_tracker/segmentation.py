@@ -137,6 +137,9 @@ class Blob:
     extent: tuple[float, float] = (0.0, 0.0)
     major_std: float = 0.0
     minor_std: float = 0.0
+    # the mask or coverage the moments came from, and its first pixel (for shape cues)
+    coverage: NDArray | None = field(default=None, compare=False, repr=False)
+    coverage_origin: tuple[int, int] = (0, 0)
 
 
 @dataclass
@@ -274,6 +277,8 @@ def blob_from_mask(mask: NDArray, offset: tuple[int, int]) -> Blob | None:
         minor_std=float(math.sqrt(lam_minor)),
         bbox=(u_min + offset[0], v_min + offset[1], width, height),
         extent=(float(along.min()) + shift - 0.5, float(along.max()) + shift + 0.5),
+        coverage=mask,
+        coverage_origin=(int(offset[0]), int(offset[1])),
     )
 
 

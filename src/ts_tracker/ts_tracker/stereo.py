@@ -17,6 +17,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from ts_tracker.bottle_ends import BottleEnds
 from ts_tracker.bottle_prior import BottlePrior
 from ts_tracker.camera_model import PinholeCamera, StereoRig
 from ts_tracker.errors import ConfigError
@@ -33,7 +34,9 @@ class StereoConfig:
     errors that weight the two axis cues: ``axis_line_px`` of the image axis line across its
     direction at the blob ends, ``axis_end_px`` of the blob ends along it. With
     ``right_search_window`` the right view is searched only where a blob can match one of the
-    left view's (rows and disparities; faster, the same pairs)."""
+    left view's (rows and disparities; faster, the same pairs). A bottle's axis within
+    ``end_ellipse_max_deg`` of the epipolar plane gets its elevation from both views' bottom-end
+    ellipses (:mod:`ts_tracker.bottle_ends`; 0: never)."""
 
     epipolar_tolerance_px: float = 3.0
     epipolar_fraction: float = 0.25
@@ -44,6 +47,8 @@ class StereoConfig:
     axis_end_px: float = 0.15
     axis_elevation_std_deg: float = 8.0
     right_search_window: bool = True
+    end_ellipse_max_deg: float = 30.0
+    end_ellipse_elevation_std_deg: float = 4.0
 
     def __post_init__(self) -> None:
         if self.epipolar_tolerance_px <= 0.0 or not (0.0 < self.min_depth_m < self.max_depth_m):
@@ -53,6 +58,12 @@ class StereoConfig:
         if not (self.axis_line_px > 0.0 and self.axis_end_px > 0.0):
             raise ConfigError(f'axis_line_px and axis_end_px must be > 0, got '
                               f'{self.axis_line_px}, {self.axis_end_px}')
+        if not self.end_ellipse_elevation_std_deg >= 0.0:
+            raise ConfigError(f'end_ellipse_elevation_std_deg must be >= 0, got '
+                              f'{self.end_ellipse_elevation_std_deg}')
+        if not 0.0 <= self.end_ellipse_max_deg <= 90.0:
+            raise ConfigError(f'end_ellipse_max_deg must be in [0, 90], got '
+                              f'{self.end_ellipse_max_deg}')
         if not self.axis_elevation_std_deg >= 0.0:
             raise ConfigError(f'axis_elevation_std_deg must be >= 0, got '
                               f'{self.axis_elevation_std_deg}')
@@ -150,6 +161,7 @@ class StereoMatcher:
     def match(
         self, left: list[RectifiedBlob], right: list[RectifiedBlob], min_elongation: float,
         prior: ShapePrior | BottlePrior | None = None, up: Array | None = None,
+        ends: BottleEnds | None = None,
     ) -> StereoMeasurement | None:
         """The most consistent left/right pair of one object's blobs, triangulated, or None.
 
@@ -192,8 +204,26 @@ class StereoMatcher:
         axis = self._axis(rl, rr, position) if elongated else None
         if isinstance(prior, BottlePrior) and axis is not None:
             upwards = self._towards_top(rl, rr, axis, position, prior.model.reference_fraction)
-            position = prior.correct(rl.centroid, rr.centroid, upwards, position)
+            elevation_std = None
+            if ends is not None and self._near_epipolar_plane(upwards, position):
+                refined = ends.refine(rl.blob, rr.blob, upwards, position)
+                if refined is not None:
+                    axis = refined if float(refined @ axis) >= 0.0 else -refined
+                    upwards = refined
+                    elevation_std = math.radians(self.config.end_ellipse_elevation_std_deg)
+            position = prior.correct(rl.centroid, rr.centroid, upwards, position,
+                                     elevation_std=elevation_std)
         return StereoMeasurement(position, axis, dv, disparity)
+
+    def _near_epipolar_plane(self, axis: Array, centre: Array) -> bool:
+        """Whether ``axis`` lies within ``end_ellipse_max_deg`` of the epipolar plane through
+        ``centre`` (the plane of the baseline, rectified x, and the point)."""
+        normal = np.array([0.0, -float(centre[2]), float(centre[1])])
+        norm = float(np.linalg.norm(normal))
+        if norm == 0.0:
+            return False
+        return (abs(float(axis @ normal)) / norm
+                < math.sin(math.radians(self.config.end_ellipse_max_deg)))
 
     def _towards_top(self, rl: RectifiedBlob, rr: RectifiedBlob, axis: Array, centre: Array,
                      reference_fraction: float) -> Array:

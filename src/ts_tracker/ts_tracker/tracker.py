@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ts_tracker.bottle_ends import BottleEnds
 from ts_tracker.bottle_prior import BottleModel, BottlePrior
 from ts_tracker.camera_model import PinholeCamera, StereoRig
 from ts_tracker.errors import ConfigError, ImageError
@@ -139,11 +140,13 @@ class StereoTracker:
         self._segmenter = ViewSegmenter(self.config.objects, self.config.segmentation)
         self._matcher = StereoMatcher(rig, self.config.stereo)
         self._priors: dict[str, ShapePrior | BottlePrior] = {}
+        self._bottle_ends: dict[str, BottleEnds] = {}
         for o in self.config.objects:
             if o.shape == 'bottle':
                 model = BottleModel(o.size_m[0], o.size_m[2], tuple(o.profile))
                 self._priors[o.name] = BottlePrior(
                     model, rig, self.config.stereo.axis_elevation_std_deg)
+                self._bottle_ends[o.name] = BottleEnds(model, rig)
             elif o.shape != 'none':
                 self._priors[o.name] = ShapePrior(ShapeModel(o.shape, tuple(o.size_m)), rig)
         self._last_axis: dict[str, Array] = {}
@@ -212,6 +215,7 @@ class StereoTracker:
             measurement = self._matcher.match(
                 rectified_left[obj.name], rectified_right[obj.name],
                 obj.min_elongation, self._priors.get(obj.name), R_world_rect[2],
+                self._bottle_ends.get(obj.name),
             )
             if measurement is None:
                 missing[obj.name] = 'no epipolar-consistent blob pair'

@@ -1,0 +1,191 @@
+"""Experiment for issue 3: do the bottle's end ellipses measure its elevation? (measures, prints)
+
+    .venv/bin/python bench/bottle_end_ellipses.py BAG
+    .venv/bin/python bench/bottle_end_ellipses.py --renders {plain,noise,jpeg} [--poses 60]
+
+The tipped bottle's axis error is all elevation (its tilt towards the cameras; the rest of the
+error has p95 0.25-0.53 deg on the five pour bags, ``bench/bottle_budget.py``), and more than
+half of its errors above 3 deg have the elevation's sign flipped. A cue that has the sign: each
+end of the silhouette is the outer half of the projected rim circle, an ellipse whose semi-axis
+along the image axis is e = R |sin(elevation of that view)| (R the rim radius in px), and the
+two views' elevations differ by the angle the baseline subtends (about 5.7 deg at 1 m), so the
+two views' e of one end give the elevation with its sign (|sin(el + d/2)| against |sin(el -
+d/2)|), independently of the disparity.
+
+Per tipped frame (tilt >= 60 deg) and view, from the tracker's matted coverage of the bottle
+(``config/objects/pour.yaml``): lines parallel to the TRUE image axis at offsets t across (1 px
+apart, |t| <= 0.8 R), each line's end s(t) = the coverage integrated outwards from the middle of
+the axis (exact for a linearly matted edge), and a least-squares fit s(t) = s_c + e sqrt(1 -
+(t / R)^2) + k t (k: the ellipse's skew under perspective) with R from the true depth. So the
+figures are what the cue gives with the geometry known, an upper bound of what a tracker gets.
+Printed: the fitted e against the true one per end and view; the elevation that fits the two
+bottom-end e's alone (grid search, 0.1 deg), and that fit combined with the tracker's own
+elevation (weights: e 0.7 px, tracker 5 deg), against the tracker's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import cv2
+import numpy as np
+from bottle_budget import _bag_rig, bag_frames, render_frames
+
+from ts_sim.shapes import BOTTLE_CENTROID
+from ts_tracker import segmentation as segmentation_module
+from ts_tracker.camera_model import PinholeCamera, StereoRig, invert_transform, transform_points
+from ts_tracker.config import load_parameters, pipeline_config_from_parameters
+from ts_tracker.head_kinematics import camera_poses
+from ts_tracker.tracker import StereoTracker
+
+PARAMS = Path(__file__).resolve().parents[1] / 'src/ts_tracker/config/objects/pour.yaml'
+RADIUS, HEIGHT, NECK = 0.0325, 0.2, 0.36  # the bundled bottle (m; neck radius fraction)
+GRID = np.radians(np.arange(-25.0, 25.001, 0.1))
+
+
+def end_fit(coverage: np.ndarray, origin: tuple[int, int], centre: np.ndarray, axis: np.ndarray,
+            radius_px: float, outward: float, reach_px: float) -> tuple[float, float]:
+    """(s_c, e) of one silhouette end: the coverage integrated along lines parallel to
+    ``axis`` from ``centre`` outwards, fitted with s_c + e sqrt(1 - (t / R)^2) + k t."""
+    normal = np.array([-axis[1], axis[0]])
+    offsets = np.arange(-0.8 * radius_px, 0.8 * radius_px + 1e-9, 1.0)
+    step = 0.25
+    s = np.arange(0.0, reach_px, step)
+    ends = []
+    for t in offsets:
+        points = centre + outward * s[:, None] * axis + t * normal
+        map_u = (points[:, 0] - origin[0]).astype(np.float32).reshape(1, -1)
+        map_v = (points[:, 1] - origin[1]).astype(np.float32).reshape(1, -1)
+        values = cv2.remap(coverage, map_u, map_v, cv2.INTER_LINEAR, borderValue=0)[0]
+        ends.append(float(values.sum()) * step)
+    basis = np.column_stack([np.ones_like(offsets),
+                             np.sqrt(np.clip(1.0 - (offsets / radius_px) ** 2, 0.0, 1.0)), offsets])
+    (s_c, e, _), *_ = np.linalg.lstsq(basis, np.array(ends), rcond=None)
+    return float(s_c), float(e)
+
+
+def measure(source, rig: StereoRig) -> np.ndarray:
+    """Rows per tipped frame: the tracker's elevation error (deg), then per view (left, right)
+    and end (bottom, top): fitted e, true e, R (px), true elevation of that view at that end
+    (deg)."""
+    config = pipeline_config_from_parameters(load_parameters(PARAMS)).tracker
+    segmenter = segmentation_module.ViewSegmenter(config.objects, config.segmentation)
+    tracker = StereoTracker(rig, config)
+    captured: list[tuple[np.ndarray, tuple[int, int], object]] = []
+    blob_from_mask = segmentation_module.blob_from_mask
+
+    def capturing(mask, offset):
+        blob = blob_from_mask(mask, offset)
+        captured.append((mask, offset, blob))
+        return blob
+
+    segmentation_module.blob_from_mask = capturing
+    rows = []
+    try:
+        for left, right, pan, tilt, position, axis in source:
+            if math.degrees(math.acos(min(1.0, abs(float(axis[2]))))) < 60.0:
+                continue
+            pose = tracker.process(0.0, left, right, pan, tilt).objects.get('green')
+            if pose is None:
+                continue
+            poses = camera_poses(pan, tilt, config.geometry)
+            bottom = position - BOTTLE_CENTROID * HEIGHT * axis
+            top = bottom + HEIGHT * axis
+            cyclops = 0.5 * (poses['camera_left'][:3, 3] + poses['camera_right'][:3, 3])
+            sight = (position - cyclops) / np.linalg.norm(position - cyclops)
+            measured = pose.axis if float(pose.axis @ axis) >= 0.0 else -pose.axis
+            # the tracker's elevation error (the same sight line for both)
+            row = [math.degrees(math.asin(float(np.clip(measured @ sight, -1.0, 1.0)))
+                                - math.asin(float(np.clip(axis @ sight, -1.0, 1.0))))]
+            for image, camera, frame in ((left, rig.left, 'camera_left'),
+                                         (right, rig.right, 'camera_right')):
+                row += _view(segmenter, captured, image, camera, poses[frame], bottom, top,
+                             axis)
+            if len(row) == 17:
+                rows.append(row)
+    finally:
+        segmentation_module.blob_from_mask = blob_from_mask
+    return np.array(rows)
+
+
+def _view(segmenter, captured, image: np.ndarray, camera: PinholeCamera, T_world_camera,
+          bottom: np.ndarray, top: np.ndarray, axis: np.ndarray) -> list[float]:
+    captured.clear()
+    blobs = segmenter.detect(image).blobs.get('green')
+    if not blobs:
+        return []
+    coverage, origin = next((m, o) for m, o, b in captured if b is blobs[0])
+    ends_camera = transform_points(invert_transform(T_world_camera), np.array([bottom, top]))
+    ends = camera.project_raw(ends_camera)
+    image_axis = ends[1] - ends[0]
+    length = float(np.linalg.norm(image_axis))
+    image_axis /= length
+    centre = 0.5 * (ends[0] + ends[1])
+    eye = T_world_camera[:3, 3]
+    out = []
+    for k, (end, radius, outward) in enumerate(((bottom, RADIUS, -1.0),
+                                                (top, NECK * RADIUS, 1.0))):
+        radius_px = radius * camera.fx / float(ends_camera[k, 2])
+        _, e = end_fit(coverage, origin, centre, image_axis, radius_px, outward,
+                       0.5 * length + 3.0 * radius_px + 6.0)
+        sight = (end - eye) / np.linalg.norm(end - eye)
+        out += [e, radius_px * abs(float(axis @ sight)), radius_px,
+                math.degrees(math.asin(float(axis @ sight)))]
+    return out
+
+
+def report(rows: np.ndarray) -> None:
+    print(f'{len(rows)} tipped frames (tilt >= 60 deg)')
+    for name, i in (('left bottom', 1), ('left top', 5), ('right bottom', 9), ('right top', 13)):
+        error = rows[:, i] - rows[:, i + 1]
+        print(f'  {name}: e fitted - true {error.mean():+.2f} +- {error.std():.2f} px '
+              f'(true e {rows[:, i + 1].min():.2f}-{rows[:, i + 1].max():.2f} px), correlation '
+              f'{np.corrcoef(rows[:, i], rows[:, i + 1])[0, 1]:.2f}')
+    errors: dict[str, list[float]] = {'tracker': [], 'bottom-end e alone': [],
+                                      'e combined with the tracker': []}
+    for row in rows:
+        e_left, radius_left, el_left = row[1], row[3], row[4]
+        e_right, radius_right, el_right = row[9], row[11], row[12]
+        el = 0.5 * (el_left + el_right)
+        cost = ((e_left - radius_left * np.abs(np.sin(GRID + math.radians(el_left - el)))) ** 2
+                + (e_right - radius_right * np.abs(np.sin(GRID + math.radians(el_right - el))))
+                ** 2)
+        errors['tracker'].append(row[0])
+        errors['bottom-end e alone'].append(math.degrees(GRID[np.argmin(cost)]) - el)
+        combined = cost / 0.7 ** 2 + (np.degrees(GRID) - (el + row[0])) ** 2 / 5.0 ** 2
+        errors['e combined with the tracker'].append(math.degrees(GRID[np.argmin(combined)]) - el)
+    for name, values in errors.items():
+        a = np.abs(np.array(values))
+        print(f'  elevation, {name}: |error| median {np.median(a):.2f}, p95 '
+              f'{np.percentile(a, 95):.2f} deg, {int((a > 3.0).sum())} frames > 3 deg')
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('bag', nargs='?', type=Path)
+    parser.add_argument('--renders', choices=('plain', 'noise', 'jpeg'), default=None)
+    parser.add_argument('--poses', type=int, default=60)
+    args = parser.parse_args()
+    if (args.bag is None) == (args.renders is None):
+        sys.stderr.write('bottle_end_ellipses: give a BAG or --renders MODE\n')
+        return 2
+    if args.bag is not None:
+        if not (args.bag / 'metadata.yaml').is_file():
+            sys.stderr.write(f'bottle_end_ellipses: {args.bag} is not a rosbag2 folder\n')
+            return 2
+        rig, source = _bag_rig(args.bag), bag_frames(args.bag, PARAMS)
+    else:
+        rig, source = StereoRig.default(), render_frames(args.renders, args.poses)
+    rows = measure(source, rig)
+    if not len(rows):
+        sys.stderr.write('bottle_end_ellipses: no tipped frame with the bottle in both views\n')
+        return 2
+    report(rows)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,85 @@
+"""The bottle's end ellipses (no DDS): the bulge fit, and the elevation it gives the tracker."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import cv2
+import numpy as np
+import pytest
+
+from ts_tracker.bottle_ends import end_bulge
+from ts_tracker.camera_model import StereoRig
+from ts_tracker.geometry import axis_angle_deg
+from ts_tracker.segmentation import SegmentationConfig
+from ts_tracker.stereo import StereoConfig
+from ts_tracker.tracker import DEFAULT_OBJECTS, StereoTracker, TrackerConfig
+
+
+def _bar_with_elliptic_end(angle: float, radius: float, bulge: float, end: float,
+                           supersample: int = 8) -> np.ndarray:
+    """Coverage (100 x 120) of a bar of half-width ``radius`` along the direction ``angle``
+    from the centre (60, 50) that ends at ``end`` px in a half ellipse of semi-axis ``bulge``
+    (exact area coverage, from a supersampled drawing)."""
+    size = (100 * supersample, 120 * supersample)
+    v, u = (np.mgrid[0:size[0], 0:size[1]] + 0.5) / supersample
+    du, dv = u - 60.0, v - 50.0
+    s = du * math.cos(angle) + dv * math.sin(angle)
+    t = -du * math.sin(angle) + dv * math.cos(angle)
+    inside_bar = (np.abs(t) <= radius) & (s >= -40.0) & (s <= end)
+    cap = (s > end) & (((s - end) / max(bulge, 1e-9)) ** 2 + (t / radius) ** 2 <= 1.0)
+    fine = (inside_bar | cap).astype(np.float32)
+    return cv2.resize(fine, (120, 100), interpolation=cv2.INTER_AREA)
+
+
+@pytest.mark.parametrize(('angle_deg', 'bulge'), [(0.0, 0.0), (0.0, 2.5), (17.0, 1.2),
+                                                    (-28.0, 4.0), (180.0, 3.0)])
+def test_the_bulge_fit_finds_the_end_ellipse(angle_deg: float, bulge: float) -> None:
+    angle = math.radians(angle_deg)
+    coverage = _bar_with_elliptic_end(angle, 15.0, bulge, 30.3)
+    origin = (7, 11)  # the coverage's first pixel in the view
+    direction = np.array([math.cos(angle), math.sin(angle)])
+    # the centre in pixel-index coordinates (a pixel's index is its centre, as for moments)
+    start = np.array([59.5 + origin[0], 49.5 + origin[1]])
+    s_c, e, residual = end_bulge(coverage, origin, start, direction, 15.0, 50.0)
+    assert s_c == pytest.approx(30.3, abs=0.06)
+    assert e == pytest.approx(bulge, abs=0.12)
+    assert residual < 0.05
+    # a 0/255 mask is read as coverage too
+    s_c_mask, _, _ = end_bulge((coverage > 0.5).astype(np.uint8) * 255, origin, start,
+                               direction, 15.0, 50.0)
+    assert s_c_mask == pytest.approx(30.3, abs=1.0)  # jagged edges
+    assert end_bulge(coverage, origin, start, direction, 1.5, 50.0) is None  # too narrow
+
+
+def _bottle_tracker(end_ellipses: bool) -> StereoTracker:
+    # a cylinder is a bottle whose profile is one ring radius; linear edges as the object files
+    objects = tuple(replace(o, shape='bottle', size_m=(0.05, 0.05, 0.2),
+                            profile=(1.0, 0.0, 1.0, 1.0)) if o.name == 'red' else o
+                    for o in DEFAULT_OBJECTS)
+    stereo = StereoConfig(end_ellipse_max_deg=30.0 if end_ellipses else 0.0)
+    segmentation = SegmentationConfig(edge_ramp=15.0, hue_ramp=20.0, linear_edges=True)
+    return StereoTracker(StereoRig.default(),
+                         TrackerConfig(objects=objects, segmentation=segmentation, stereo=stereo))
+
+
+def test_end_ellipses_give_the_elevation_of_a_bottle_along_the_baseline(render, cylinder
+                                                                         ) -> None:
+    """A cylinder lying along the baseline (world y), tilted towards or away from the cameras
+    (about the line across, in the horizontal plane) by a few degrees: with the end ellipses
+    the axis is within 2 deg, without them (the two-cue axis alone) worse."""
+    with_ends, without = [], []
+    for tilt_deg in (-7.0, -3.0, 2.0, 5.0, 8.0):
+        t = math.radians(tilt_deg)
+        axis = (math.sin(t), math.cos(t), 0.0)  # tilted in depth (world x: towards the head)
+        scene = [cylinder('red', (0.1, 0.0, 0.85), axis=axis, radius=0.025, height=0.2)]
+        left, right = render(scene, tilt=0.3, noise=1.0)
+        for tracker, errors in ((_bottle_tracker(True), with_ends),
+                                (_bottle_tracker(False), without)):
+            pose = tracker.process(0.0, left, right, 0.0, 0.3).objects['red']
+            assert pose.axis_measured
+            errors.append(axis_angle_deg(pose.axis, axis) if pose.axis @ axis >= 0
+                          else axis_angle_deg(-pose.axis, axis))
+    assert max(with_ends) < 2.0, with_ends
+    assert np.mean(with_ends) < np.mean(without), (with_ends, without)
