@@ -13,14 +13,16 @@ two views' e of one end give the elevation with its sign (|sin(el + d/2)| agains
 d/2)|), independently of the disparity.
 
 Per tipped frame (tilt >= 60 deg) and view, from the tracker's matted coverage of the bottle
-(``config/objects/pour.yaml``): lines parallel to the TRUE image axis at offsets t across (1 px
-apart, |t| <= 0.8 R), each line's end s(t) = the coverage integrated outwards from the middle of
-the axis (exact for a linearly matted edge), and a least-squares fit s(t) = s_c + e sqrt(1 -
-(t / R)^2) + k t (k: the ellipse's skew under perspective) with R from the true depth. So the
+(``config/objects/pour.yaml``): ``ts_tracker.bottle_ends.end_bulge`` (the coverage integrated
+along lines parallel to the image axis, |t| <= 0.8 R across, fitted with s_c + e sqrt(1 -
+(t / R)^2) + k t) along the TRUE image axis from the middle of the true ends, with R from the
+true depth. So the
 figures are what the cue gives with the geometry known, an upper bound of what a tracker gets.
 Printed: the fitted e against the true one per end and view; the elevation that fits the two
 bottom-end e's alone (grid search, 0.1 deg), and that fit combined with the tracker's own
-elevation (weights: e 0.7 px, tracker 5 deg), against the tracker's.
+elevation (weights: e 0.7 px, tracker 5 deg), against the tracker's. The tracker itself uses the
+cue since 5d0e055 (``ts_tracker.bottle_ends``, along its own estimate of the axis); for the
+two-cue axis alone set ``stereo.end_ellipse_max_deg: 0`` in the parameter file.
 """
 
 from __future__ import annotations
@@ -30,12 +32,12 @@ import math
 import sys
 from pathlib import Path
 
-import cv2
 import numpy as np
 from bottle_budget import _bag_rig, bag_frames, render_frames
 
 from ts_sim.shapes import BOTTLE_CENTROID
 from ts_tracker import segmentation as segmentation_module
+from ts_tracker.bottle_ends import end_bulge
 from ts_tracker.camera_model import PinholeCamera, StereoRig, invert_transform, transform_points
 from ts_tracker.config import load_parameters, pipeline_config_from_parameters
 from ts_tracker.head_kinematics import camera_poses
@@ -44,27 +46,6 @@ from ts_tracker.tracker import StereoTracker
 PARAMS = Path(__file__).resolve().parents[1] / 'src/ts_tracker/config/objects/pour.yaml'
 RADIUS, HEIGHT, NECK = 0.0325, 0.2, 0.36  # the bundled bottle (m; neck radius fraction)
 GRID = np.radians(np.arange(-25.0, 25.001, 0.1))
-
-
-def end_fit(coverage: np.ndarray, origin: tuple[int, int], centre: np.ndarray, axis: np.ndarray,
-            radius_px: float, outward: float, reach_px: float) -> tuple[float, float]:
-    """(s_c, e) of one silhouette end: the coverage integrated along lines parallel to
-    ``axis`` from ``centre`` outwards, fitted with s_c + e sqrt(1 - (t / R)^2) + k t."""
-    normal = np.array([-axis[1], axis[0]])
-    offsets = np.arange(-0.8 * radius_px, 0.8 * radius_px + 1e-9, 1.0)
-    step = 0.25
-    s = np.arange(0.0, reach_px, step)
-    ends = []
-    for t in offsets:
-        points = centre + outward * s[:, None] * axis + t * normal
-        map_u = (points[:, 0] - origin[0]).astype(np.float32).reshape(1, -1)
-        map_v = (points[:, 1] - origin[1]).astype(np.float32).reshape(1, -1)
-        values = cv2.remap(coverage, map_u, map_v, cv2.INTER_LINEAR, borderValue=0)[0]
-        ends.append(float(values.sum()) * step)
-    basis = np.column_stack([np.ones_like(offsets),
-                             np.sqrt(np.clip(1.0 - (offsets / radius_px) ** 2, 0.0, 1.0)), offsets])
-    (s_c, e, _), *_ = np.linalg.lstsq(basis, np.array(ends), rcond=None)
-    return float(s_c), float(e)
 
 
 def measure(source, rig: StereoRig) -> np.ndarray:
@@ -129,8 +110,9 @@ def _view(segmenter, captured, image: np.ndarray, camera: PinholeCamera, T_world
     for k, (end, radius, outward) in enumerate(((bottom, RADIUS, -1.0),
                                                 (top, NECK * RADIUS, 1.0))):
         radius_px = radius * camera.fx / float(ends_camera[k, 2])
-        _, e = end_fit(coverage, origin, centre, image_axis, radius_px, outward,
-                       0.5 * length + 3.0 * radius_px + 6.0)
+        fit = end_bulge(coverage, origin, centre, outward * image_axis, radius_px,
+                        0.5 * length + 3.0 * radius_px + 6.0)
+        e = fit[1] if fit is not None else math.nan
         sight = (end - eye) / np.linalg.norm(end - eye)
         out += [e, radius_px * abs(float(axis @ sight)), radius_px,
                 math.degrees(math.asin(float(axis @ sight)))]
