@@ -92,6 +92,8 @@ def _start_mocap_graph(ros_graph) -> dict:
     offline = json.loads(ros_graph.run('ts_select', str(BAG), '--json', check=True,
                                        timeout=120.0).stdout)
     ros_graph.start('human_model', 'human_model')
+    # on a machine slower than real time the human model's hands lag the bag by seconds; the
+    # pool's grace counts from the latest late frame, so live and offline see the same frames
     ros_graph.start('pool', 'pool')
     ros_graph.start('selector', 'selector')
     for name in ('human_model', 'pool', 'selector'):
@@ -104,14 +106,27 @@ def _start_mocap_graph(ros_graph) -> dict:
     return offline
 
 
+def _wait_final_selection(ros_graph, name: str, timeout: float = 60.0) -> None:
+    """Wait until selector ``name`` has the last demonstration's cost trace and selected after it:
+    the human model sends a trace seconds after its demonstration closes (3.5 s on a loaded
+    2-core machine), and that trace re-runs the selection."""
+    ros_graph.wait_log(name, 'demonstration 1: cost trace', timeout=timeout)
+    deadline = time.monotonic() + 10.0
+    while time.monotonic() < deadline:
+        log = ros_graph.processes[name].log()
+        if 'selected [' in log.split('demonstration 1: cost trace', 1)[1]:
+            return
+        time.sleep(0.05)
+    raise AssertionError(f'{name} did not select after the last cost trace:\n{log}')
+
+
 @pytest.mark.timeout(240)
 def test_figure8_live_equals_offline(ros_graph) -> None:
     offline = _start_mocap_graph(ros_graph)
     play = ros_graph.run('bag_play', str(BAG), '--wait-for-subscribers', '/mocap/markers',
                          '/demonstration/boundary', timeout=120.0)
     assert play.returncode == 0, play.stderr
-    ros_graph.wait_log('selector', 'from 2 demonstrations', timeout=30.0)
-    time.sleep(2.0)  # a late cost trace re-runs the selection: take the last one
+    _wait_final_selection(ros_graph, 'selector')
     scores_msg, selection_msg = _latest(ros_graph.env)
     # the bag's stamped /demonstration/boundary: hands and costs are cut by their stamps, so
     # the same frames as offline, whatever the arrival order
@@ -139,8 +154,7 @@ def test_figure8_selector_killed_and_restarted_mid_replay(ros_graph) -> None:
     ros_graph.start('selector_restarted', 'selector')
     ros_graph.wait_log('selector_restarted', 'selector ready', timeout=60.0)
     assert ros_graph.wait_exit('play', timeout=90) == 0, play.log()
-    ros_graph.wait_log('selector_restarted', 'from 2 demonstrations', timeout=30.0)
-    time.sleep(2.0)  # a late cost trace re-runs the selection: take the last one
+    _wait_final_selection(ros_graph, 'selector_restarted')
     scores_msg, selection_msg = _latest(ros_graph.env)
     logs = '\n'.join(ros_graph.processes[n].log() for n in ('pool', 'selector_restarted'))
     worst = difference_from_offline(scores_msg, selection_msg, offline)

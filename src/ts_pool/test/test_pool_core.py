@@ -122,12 +122,15 @@ def test_segmenter_hands_out_a_demonstration_once_every_source_passed_its_end() 
     assert seg.boundary(1.0, 0) == []
     seg.observe(1.1, obs, 'a')
     seg.observe(1.1, obs, 'b')
+    assert seg.pending_end is None
     assert seg.boundary(2.0, -1) == []  # ended, but frames before 2.0 may still come
     assert seg.pending_ends == 1
+    assert seg.pending_end == 2.0  # a frame before it is one of its late ones (grace restarts)
     seg.observe(1.9, obs, 'a')
     assert seg.observe(2.1, obs, 'a') == []  # source b may still send frames before 2.0
     [demo] = seg.observe(2.2, obs, 'b')
     assert demo.times.tolist() == [1.1, 1.9]
+    assert seg.pending_end is None
     seg.observe(1.95, obs, 'c')  # after its demonstration was handed out: late
     assert seg.late_frames == 1
     seg.boundary(3.0, 1)

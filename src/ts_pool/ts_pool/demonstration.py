@@ -122,6 +122,14 @@ class BoundaryCutter(Generic[T]):
         return sum(1 for a, _ in zip(self._bounds, self._bounds[1:], strict=False)
                    if a.index >= 0)
 
+    @property
+    def pending_end(self) -> float | None:
+        """Stamp of the first pending demonstration's end boundary (None if none is pending)."""
+        for a, b in zip(self._bounds, self._bounds[1:], strict=False):
+            if a.index >= 0:
+                return b.stamp
+        return None
+
     def open_length(self) -> int:
         """Items of the open demonstration (stamped at or after its start)."""
         index = self.open_index
@@ -283,6 +291,12 @@ class Segmenter:
     def pending_ends(self) -> int:
         """Ended demonstrations still waiting for their last frames."""
         return self._cutter.pending_ends
+
+    @property
+    def pending_end(self) -> float | None:
+        """Stamp at which the first ended-but-waiting demonstration ended (None: none waits);
+        a frame stamped before it is one of that demonstration's last frames, still coming."""
+        return self._cutter.pending_end
 
     @property
     def late_frames(self) -> int:

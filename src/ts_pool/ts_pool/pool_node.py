@@ -4,12 +4,12 @@ task-space pool (``/task_space_pool/demonstrations``, ``/task_space_pool/descrip
 Demonstrations are cut by the stamped ``/demonstration/boundary`` where a source publishes it
 (frames are assigned by their own stamps, whatever the order in which topics arrive), otherwise
 by ``/demonstration/index`` in arrival order. A demonstration closes once every object topic has
-passed its end (or ``boundary_grace_s`` after its end boundary), or after ``finalize_after_s``
-without observations; the pool is then rebuilt from all demonstrations so far and re-published
-(latched). Observations
-come from every topic in ``object_topics`` (``/tracker/objects`` layout; by default the tracker's
-objects and the human model's hands, ``/human_model/hands``). Bad input is
-logged (throttled) and dropped; the node keeps running.
+passed its end (or ``boundary_grace_s`` after its end boundary or after the latest of its frames
+that came later), or after ``finalize_after_s`` without observations; the pool is then rebuilt
+from all demonstrations so far and re-published (latched). Observations come from every topic in
+``object_topics`` (``/tracker/objects`` layout; by default the tracker's objects and the human
+model's hands, ``/human_model/hands``). Bad input is logged (throttled) and dropped; the node
+keeps running.
 """
 
 from __future__ import annotations
@@ -68,8 +68,9 @@ class PoolNode(Node):
             'close an open demonstration after this long without observations (0: never)'))
         self._grace = float(param(
             'boundary_grace_s', 1.0,
-            'close a demonstration this long (wall time) after its end boundary even if an object '
-            'topic has not passed the end yet (s)'))
+            'close a demonstration this long (wall time) after its end boundary, or after the '
+            'latest of its frames that came after the boundary, even if an object topic has not '
+            'passed the end yet (s)'))
         reorder = float(param(
             'reorder_window_s', REORDER_WINDOW_S,
             'frames between demonstrations kept this long (stamp time) for a late boundary, '
@@ -144,6 +145,11 @@ class PoolNode(Node):
                                       throttle_duration_sec=5.0)
             return
         self._last_observation = self.get_clock().now()
+        pending_end = self._segmenter.pending_end
+        if pending_end is not None and stamp < pending_end and self._ended_at is not None:
+            # a producer behind the bag (slower than real time) is still delivering the ended
+            # demonstration's frames: the grace counts from its latest one, not from the boundary
+            self._ended_at = self._last_observation
         self._add(self._segmenter.observe(stamp, observations, topic))
         late = self._segmenter.late_frames
         if late > self._late_reported:
