@@ -159,6 +159,11 @@ def record(options: RecordOptions, ros_args: list[str]) -> int:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        # a take that SIGINT/SIGTERM interrupts under load fails in rclpy itself
+        # (ros/joint_state_publisher#117): the same shutdown, unless the context is up
+        if rclpy.ok():
+            raise
     finally:
         writer.close()
         counts = writer.counts()

@@ -198,6 +198,11 @@ def main(args: list[str] | None = None) -> None:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        # a take that SIGINT/SIGTERM interrupts under load fails in rclpy itself
+        # (ros/joint_state_publisher#117): the same shutdown, unless the context is up
+        if rclpy.ok():
+            raise
     except HumanModelError as err:  # bad parameters (height, mass, marker map)
         sys.stderr.write(f'human_model: {err}\n')
         raise SystemExit(2) from None

@@ -242,6 +242,11 @@ def main(args: list[str] | None = None) -> None:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        # a take that SIGINT/SIGTERM interrupts under load fails in rclpy itself
+        # (ros/joint_state_publisher#117): the same shutdown, unless the context is up
+        if rclpy.ok():
+            raise
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -197,6 +197,11 @@ def main(args: list[str] | None = None) -> None:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        # a take that SIGINT/SIGTERM interrupts under load fails in rclpy itself
+        # (ros/joint_state_publisher#117): the same shutdown, unless the context is up
+        if rclpy.ok():
+            raise
     except SimError as err:
         print(f'scene_sim: {err}', file=sys.stderr, flush=True)
         raise SystemExit(2) from None

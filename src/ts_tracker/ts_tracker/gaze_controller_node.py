@@ -115,6 +115,11 @@ def main(args: list[str] | None = None) -> None:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        # a take that SIGINT/SIGTERM interrupts under load fails in rclpy itself
+        # (ros/joint_state_publisher#117): the same shutdown, unless the context is up
+        if rclpy.ok():
+            raise
     except TrackerError as err:
         sys.stderr.write(f'gaze_controller: {err}\n')
         if node is not None:
