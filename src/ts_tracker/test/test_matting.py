@@ -141,3 +141,48 @@ def test_luma_weighted_matting_is_nearer_the_centroid_through_jpeg() -> None:
             found.append(blob.centroid - true_centroid)
     rms = {w: float(np.sqrt(np.mean(np.square(e)))) for w, e in errors.items()}
     assert rms[0.1] < 0.8 * rms[1.0]
+
+
+def test_a_dark_face_a_band_wide_counts_as_object() -> None:
+    # a green bar lit from the side whose end face, 1.6 px wide, is at half the lit colour (a
+    # bottle's bottom cap turned from the light), over a brown table of about the bar's luma:
+    # against the lit core's colour alone that face looks like background
+    size, samples = 48, 8
+    offsets = (np.arange(samples) + 0.5) / samples
+    yy, xx = np.mgrid[0:size, 0:size]
+    lit = np.zeros((size, size))
+    dark = np.zeros((size, size))
+    for oy in offsets:
+        for ox in offsets:
+            x, y = xx + ox, yy + oy
+            inside = (y >= 16.0) & (y <= 32.0) & (x >= 6.0)
+            lit += inside & (x < 30.3)
+            dark += inside & (x >= 30.3) & (x < 31.9)
+    lit, dark = lit / samples ** 2, dark / samples ** 2
+    brown = np.array([70.0, 110.0, 150.0])
+    image = (lit[..., None] * GREEN_BGR + dark[..., None] * 0.5 * GREEN_BGR
+             + (1.0 - lit - dark)[..., None] * brown)
+    image = np.clip(np.round(image), 0, 255).astype(np.uint8)
+    soft = soft_membership(cv2.cvtColor(image, cv2.COLOR_BGR2HSV), GREEN_HSV, 15.0, 20.0)
+    truth = lit + dark
+    rows = slice(19, 30)  # away from the bar's long edges
+    # the area right of x = 29 along each row: where the bar ends, 2.9 px of it
+    one_colour = linear_coverage(image, soft, shade_min=1.0, shade_max=1.0)[rows, 29:].sum(1)
+    shaded = linear_coverage(image, soft)[rows, 29:].sum(1)
+    true_end = truth[rows, 29:].sum(1)
+    assert np.abs(one_colour - true_end).max() > 0.5  # the dark face lost
+    assert np.abs(shaded - true_end).max() < 0.2
+
+
+def test_shading_leaves_a_lit_edge_alone() -> None:
+    # an edge between the object's own colour and the background is on the line, so the shaded
+    # model is not used: the same coverage except where the background window straddles the two
+    # backgrounds (its mean is off), and there not worse on average
+    image, truth = _disc_over_two_backgrounds((31.3, 30.6), 14.2, (200, 200, 200), (150, 60, 140))
+    soft = soft_membership(cv2.cvtColor(image, cv2.COLOR_BGR2HSV), GREEN_HSV, 15.0, 20.0)
+    plain = linear_coverage(image, soft, shade_min=1.0, shade_max=1.0)
+    shaded = linear_coverage(image, soft)
+    straddling = np.broadcast_to(np.abs(np.arange(64)[None, :] - 31.5) < 6.0, truth.shape)
+    assert np.abs(shaded - plain)[~straddling].max() < 1e-6
+    edge = (truth > 0.0) & (truth < 1.0) & straddling
+    assert np.abs(shaded - truth)[edge].mean() <= np.abs(plain - truth)[edge].mean()

@@ -39,6 +39,13 @@ _DESCRIPTIONS = {
                                       'this many pixels',
     'segmentation.chroma_weight': 'linear edges: weight of chroma against luma differences '
                                   '(JPEG chroma is subsampled; 1 = both alike)',
+    'segmentation.shade_min': 'linear edges: darkest shade of the object colour an edge pixel '
+                              'is matted against (a face turned from the light)',
+    'segmentation.shade_max': 'linear edges: brightest shade of the object colour (equal to '
+                              'shade_min: one colour, no shading)',
+    'segmentation.shade_residual': 'linear edges: distance of an edge colour from the '
+                                   'background-object line (colours / 255) above which the '
+                                   'shaded colour is tried',
     'stereo.epipolar_tolerance_px': 'largest row difference of matched rectified centroids (px)',
     'stereo.epipolar_fraction': 'extra row tolerance as a fraction of the blob minor extent',
     'stereo.min_depth_m': 'nearest accepted depth (m)',

@@ -20,7 +20,17 @@ interpolates them, which moves a chroma edge by up to a pixel depending on where
 a pixel outside the green's on one side, a fraction of that on the other). So the colour
 difference is measured in Y, Cb, Cr (BT.601, as in JPEG) with the chroma weighted by
 ``chroma_weight`` (1: luma and chroma alike); an edge with no luma contrast still gets its alpha
-from the chroma alone. No ROS, numpy and OpenCV.
+from the chroma alone.
+
+An object's own colour is not one F: a face turned from the light is darker (a bottle's bottom
+cap, a box's shaded side), and where such a face is only a band wide (the cap of a bottle lying
+nearly along the line of sight), F is the mean of the lit core next to it and the dark pixel lies
+far off the line from B to F, so the projection counts it as background. For a band pixel whose
+colour the line leaves a residual of more than ``shade_residual`` (the metric's distance, colours
+/ 255), ``c = alpha s F + (1 - alpha) B`` with a shade ``s`` in [``shade_min``, ``shade_max``]
+is fitted instead (two linear unknowns, alpha s and alpha, in the same metric; s clipped, then
+alpha projected for that s), and its alpha is taken where it is larger. No ROS, numpy and
+OpenCV.
 """
 
 from __future__ import annotations
@@ -34,6 +44,9 @@ from numpy.typing import NDArray
 # F and B must differ by this much (8-bit RGB distance squared, here of colours / 255) for alpha
 # to be estimated; nearer colours keep the soft membership
 _MIN_CONTRAST2 = (30.0 / 255.0) ** 2
+# the shaded model replaces the line's alpha only if it leaves this fraction of its squared
+# residual or less
+_EXPLAINED = 0.25
 # BGR -> Y, Cb, Cr (BT.601, JPEG's)
 _BGR_TO_YCC = np.array([[0.114, 0.587, 0.299],
                         [0.5, -0.331264, -0.168736],
@@ -42,14 +55,17 @@ _BGR_TO_YCC = np.array([[0.114, 0.587, 0.299],
 
 def linear_coverage(
     image_bgr: NDArray[np.uint8], weights: NDArray[np.float32], band_px: int = 2,
-    window_px: int = 3, chroma_weight: float = 0.1,
+    window_px: int = 3, chroma_weight: float = 0.1, shade_min: float = 0.4,
+    shade_max: float = 1.3, shade_residual: float = 0.03,
 ) -> NDArray[np.float32]:
     """Coverage in [0, 1] of the object whose soft membership in ``image_bgr`` (same ROI) is
     ``weights``: 1 in the core (membership >= 0.5 eroded by ``band_px``), 0 outside the core
     dilated by ``band_px``, and in the band between the matted alpha with F and B averaged over
     a (2 ``window_px`` + 1)^2 window and colour differences weighted by
-    :func:`colour_metric` (``chroma_weight``). Pixels whose window has no core or no
-    background, or whose F and B are too alike, keep their soft membership."""
+    :func:`colour_metric` (``chroma_weight``), a shaded F where ``shade_min`` < ``shade_max``
+    and the line leaves a residual above ``shade_residual`` (module docstring). Pixels whose
+    window has no core or no background, or whose F and B are too alike, keep their soft
+    membership."""
     core = (weights >= 0.5).view(np.uint8)
     k = _kernel(band_px)
     inner = cv2.erode(core, k)
@@ -77,10 +93,56 @@ def linear_coverage(
     colour = np.ascontiguousarray(np.take(image_bgr.reshape(-1, 3), band, axis=0).T)
     colour_minus_B = colour * np.float32(1.0 / 255.0) - B
     alpha = (colour_minus_B * d_weighted).sum(0) / np.maximum((d * d_weighted).sum(0), 1e-12)
+    if shade_min < shade_max:
+        alpha = _shaded_alpha(alpha, colour_minus_B, F, B, chroma_weight, shade_min,
+                              shade_max, shade_residual)
     usable = ((np.minimum(core_sums[3], background_sums[3]) > 127.5)
               & ((d * d).sum(0) >= _MIN_CONTRAST2))
     out = inner.astype(np.float32)
     np.put(out, band, np.where(usable, np.clip(alpha, 0.0, 1.0), np.take(weights, band)))
+    return out
+
+
+def _shaded_alpha(alpha: NDArray[np.float32], colour_minus_B: NDArray[np.float32],
+                  F: NDArray[np.float32], B: NDArray[np.float32], chroma_weight: float,
+                  shade_min: float, shade_max: float,
+                  shade_residual: float) -> NDArray[np.float32]:
+    """``alpha`` where the line B-F explains the colour, else the larger alpha of the shaded
+    model c - B = (alpha s) F - alpha B (all (3, n) channel-major). Computed in the metric's
+    square-root space (Y, sqrt(w) Cb, sqrt(w) Cr), where its products are plain dot products."""
+    L = _root_metric32(chroma_weight)
+    c, f, b = L @ colour_minus_B, L @ F, L @ B
+    residual = c - alpha * (f - b)
+    residual2 = (residual * residual).sum(0)
+    off_line = np.flatnonzero(residual2 > shade_residual ** 2)
+    if off_line.size == 0:
+        return alpha
+    # a few percent of the band: the rest on those columns only
+    vectors = np.stack([f[:, off_line], b[:, off_line], c[:, off_line]])  # (3 vectors, 3, m)
+    gram = np.einsum('ikn,jkn->ijn', vectors, vectors)
+    ff, fb, fc, bb, bc, cc = (gram[0, 0], gram[0, 1], gram[0, 2], gram[1, 1], gram[1, 2],
+                              gram[2, 2])
+    # normal equations of c = u f - alpha b in (u, alpha); u = alpha s
+    det = ff * bb - fb * fb
+    solvable = det > 1e-6 * ff * bb  # f and b not parallel in the metric
+    one = np.float32(1.0)
+    det = np.where(solvable, det, one)
+    u = (bb * fc - fb * bc) / det
+    alpha_free = (fb * fc - ff * bc) / det
+    lit = np.abs(alpha_free) > 1e-3
+    # float32 bounds: np.clip with Python floats would make everything after float64
+    shade = np.minimum(np.maximum(np.where(lit, u / np.where(lit, alpha_free, one), one),
+                                  np.float32(shade_min)), np.float32(shade_max))
+    # alpha on the line from b to shade f, and what it leaves unexplained
+    line_c = shade * fc - bc
+    line2 = shade * (shade * ff - 2 * fb) + bb
+    shaded = line_c / np.maximum(line2, np.float32(1e-12))
+    rest2 = cc - shaded * line_c
+    # only where a shade explains the colour (a background mean that mixes two backgrounds
+    # leaves the colour off both models)
+    take = solvable & (rest2 < _EXPLAINED * residual2[off_line])
+    out = alpha.copy()
+    out[off_line] = np.where(take, np.maximum(alpha[off_line], shaded), alpha[off_line])
     return out
 
 
@@ -99,3 +161,10 @@ def _metric32(chroma_weight: float) -> NDArray[np.float32]:
 def _kernel(band_px: int) -> NDArray[np.uint8]:
     return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * band_px + 1, 2 * band_px + 1))
 
+
+
+@functools.lru_cache(maxsize=8)
+def _root_metric32(chroma_weight: float) -> NDArray[np.float32]:
+    """L with L^T L = :func:`colour_metric` (BGR -> Y, sqrt(w) Cb, sqrt(w) Cr)."""
+    root = np.diag([1.0, np.sqrt(chroma_weight), np.sqrt(chroma_weight)])
+    return (root @ _BGR_TO_YCC).astype(np.float32)

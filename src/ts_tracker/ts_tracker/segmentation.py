@@ -90,7 +90,9 @@ class SegmentationConfig:
     (:func:`ts_tracker.matting.linear_coverage`), linear in how much of the pixel the object
     covers whatever lies behind it, with the object and background colours averaged within
     ``matting_window_px`` and chroma differences weighted by ``chroma_weight`` against luma
-    (JPEG keeps chroma at half resolution)."""
+    (JPEG keeps chroma at half resolution), and an edge pixel off the line between the two
+    colours (residual above ``shade_residual``) matted against the object colour shaded by
+    ``shade_min``-``shade_max`` (a face turned from the light; equal values: one colour)."""
 
     downscale: int = 2
     morphology_kernel: int = 3
@@ -103,6 +105,9 @@ class SegmentationConfig:
     linear_edges: bool = False
     matting_window_px: int = 3
     chroma_weight: float = 0.1
+    shade_min: float = 0.4
+    shade_max: float = 1.3
+    shade_residual: float = 0.03
 
     def __post_init__(self) -> None:
         if self.downscale not in (1, 2, 4):
@@ -115,6 +120,9 @@ class SegmentationConfig:
         if self.matting_window_px < 1 or not (0.0 < self.chroma_weight <= 1.0):
             raise ConfigError(f'need matting_window_px >= 1 and 0 < chroma_weight <= 1, got '
                               f'{self.matting_window_px}, {self.chroma_weight}')
+        if not (0.0 < self.shade_min <= self.shade_max) or self.shade_residual < 0.0:
+            raise ConfigError(f'need 0 < shade_min <= shade_max and shade_residual >= 0, got '
+                              f'{self.shade_min}, {self.shade_max}, {self.shade_residual}')
 
 
 @dataclass(frozen=True)
@@ -427,6 +435,9 @@ class ViewSegmenter:
         if self.config.linear_edges:
             weights = linear_coverage(image_bgr[v0:v1, u0:u1], weights,
                                       window_px=self.config.matting_window_px,
-                                      chroma_weight=self.config.chroma_weight)
+                                      chroma_weight=self.config.chroma_weight,
+                                      shade_min=self.config.shade_min,
+                                      shade_max=self.config.shade_max,
+                                      shade_residual=self.config.shade_residual)
             weights = cv2.bitwise_and(weights, weights, mask=support)
         return blob_from_mask(weights, (u0, v0))
