@@ -67,8 +67,18 @@ def test_reproduction_graph(ros_graph, tmp_path: Path) -> None:
         assert len(got['path'].poses) == q.shape[0]
         msg = JointTrajectory(joint_names=['a', 'b'])
         msg.points.append(JointTrajectoryPoint(positions=[1.0]))
-        bad.publish(msg)
-        ros_graph.wait_log('reproduction', 'dropped blending message', timeout=15.0)
+        # the node keeps one blending message (depth 1): a later one from the selector (a late
+        # demonstration closing on a loaded machine) may replace ours before it is taken, so
+        # publish it until the node has dropped one
+        deadline = time.monotonic() + 30.0
+        while True:
+            bad.publish(msg)
+            try:
+                ros_graph.wait_log('reproduction', 'dropped blending message', timeout=3.0)
+                break
+            except AssertionError:
+                if time.monotonic() > deadline:
+                    raise
         time.sleep(0.5)
         assert ros_graph.processes['reproduction'].alive()
     finally:
