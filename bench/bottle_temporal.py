@@ -22,11 +22,13 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import itertools
+import sys
 from pathlib import Path
 
 import numpy as np
 
 from ts_tracker.config import load_parameters, pipeline_config_from_parameters
+from ts_tracker.errors import TrackerError
 from ts_tracker.evaluation import evaluate
 from ts_tracker.offline import TrackedBag, track_bag
 
@@ -100,7 +102,7 @@ def _row(label: str, bag: TrackedBag, names: set[str], config) -> str:
     return f'  {label:<16} ' + '; '.join(cells)
 
 
-def main() -> None:
+def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('bags', nargs='+', type=Path)
     parser.add_argument('--params', type=Path,
@@ -115,13 +117,22 @@ def main() -> None:
                'centred 2': lambda t, x: centred(t, x, 2),
                'centred 4': lambda t, x: centred(t, x, 4)}
     for path in args.bags:
-        bag = track_bag(path, config, keep_outputs=True)
+        try:
+            bag = track_bag(path, config, keep_outputs=True)
+        except TrackerError as err:
+            sys.stderr.write(f'bottle_temporal: {err}\n')
+            return 2
+        if not bag.ground_truth or bag.rig is None:
+            sys.stderr.write(f'bottle_temporal: {path}: no /sim/ground_truth or no tracked '
+                             'pair\n')
+            return 2
         names = _elongated(bag)
         print(f'{path}: {len(bag.outputs)} pairs, elongated objects {sorted(names)}')
         for label, method in methods.items():
             print(_row(label, bag if method is None else filtered(bag, names, method), names,
                        config), flush=True)
+    return 0
 
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())

@@ -154,9 +154,9 @@ class StereoMatcher:
     def __init__(self, rig: StereoRig, config: StereoConfig) -> None:
         self.rig = rig
         self.config = config
-        self._disparity_min = rig.left.fx * rig.baseline / config.max_depth_m
-        self._disparity_max = rig.left.fx * rig.baseline / config.min_depth_m
-        self.disparity_range = (self._disparity_min, self._disparity_max)
+        # the disparities (px) of the working depths
+        self.disparity_range = (rig.left.fx * rig.baseline / config.max_depth_m,
+                                rig.left.fx * rig.baseline / config.min_depth_m)
 
     def match(
         self, left: list[RectifiedBlob], right: list[RectifiedBlob], min_elongation: float,
@@ -183,7 +183,7 @@ class StereoMatcher:
                 disparity = float(rl.centroid[0] - rr.centroid[0])
                 ratio = max(bl.area, br.area) / max(min(bl.area, br.area), 1e-9)
                 if (dv > tolerance or ratio > self.config.max_area_ratio
-                        or not (self._disparity_min <= disparity <= self._disparity_max)):
+                        or not (self.disparity_range[0] <= disparity <= self.disparity_range[1])):
                     continue
                 cost = dv / tolerance + math.log(ratio)
                 if best is None or cost < best[0]:
