@@ -92,10 +92,17 @@ def linear_coverage(
     d_weighted = _metric32(chroma_weight) @ d
     colour = np.ascontiguousarray(np.take(image_bgr.reshape(-1, 3), band, axis=0).T)
     colour_minus_B = colour * np.float32(1.0 / 255.0) - B
-    alpha = (colour_minus_B * d_weighted).sum(0) / np.maximum((d * d_weighted).sum(0), 1e-12)
+    projection = (colour_minus_B * d_weighted).sum(0)
+    alpha = projection / np.maximum((d * d_weighted).sum(0), 1e-12)
     if shade_min < shade_max:
-        alpha = _shaded_alpha(alpha, colour_minus_B, F, B, chroma_weight, shade_min,
-                              shade_max, shade_residual)
+        # the line's squared residual |c - alpha d|^2 = c.c - alpha (c.d) in the metric
+        residual2 = ((_metric32(chroma_weight) @ colour_minus_B) * colour_minus_B).sum(0)
+        residual2 -= alpha * projection
+        off_line = np.flatnonzero(residual2 > shade_residual ** 2)
+        if off_line.size:
+            alpha = _shaded_alpha(alpha, off_line, residual2[off_line],
+                                  colour_minus_B[:, off_line], F[:, off_line],
+                                  B[:, off_line], chroma_weight, shade_min, shade_max)
     usable = ((np.minimum(core_sums[3], background_sums[3]) > 127.5)
               & ((d * d).sum(0) >= _MIN_CONTRAST2))
     out = inner.astype(np.float32)
@@ -103,23 +110,18 @@ def linear_coverage(
     return out
 
 
-def _shaded_alpha(alpha: NDArray[np.float32], colour_minus_B: NDArray[np.float32],
+def _shaded_alpha(alpha: NDArray[np.float32], off_line: NDArray[np.intp],
+                  residual2: NDArray[np.float32], colour_minus_B: NDArray[np.float32],
                   F: NDArray[np.float32], B: NDArray[np.float32], chroma_weight: float,
-                  shade_min: float, shade_max: float,
-                  shade_residual: float) -> NDArray[np.float32]:
-    """``alpha`` where the line B-F explains the colour, else the larger alpha of the shaded
-    model c - B = (alpha s) F - alpha B (all (3, n) channel-major). Computed in the metric's
-    square-root space (Y, sqrt(w) Cb, sqrt(w) Cr), where its products are plain dot products."""
-    L = _root_metric32(chroma_weight)
-    c, f, b = L @ colour_minus_B, L @ F, L @ B
-    residual = c - alpha * (f - b)
-    residual2 = (residual * residual).sum(0)
-    off_line = np.flatnonzero(residual2 > shade_residual ** 2)
-    if off_line.size == 0:
-        return alpha
-    # a few percent of the band: the rest on those columns only
-    vectors = np.stack([f[:, off_line], b[:, off_line], c[:, off_line]])  # (3 vectors, 3, m)
-    gram = np.einsum('ikn,jkn->ijn', vectors, vectors)
+                  shade_min: float, shade_max: float) -> NDArray[np.float32]:
+    """``alpha`` with its ``off_line`` entries (those whose line B-F leaves the squared residual
+    ``residual2``) replaced by the larger alpha of the shaded model c - B = (alpha s) F - alpha B
+    where that model explains the colour (``colour_minus_B``, ``F``, ``B``: (3, m) channel-major,
+    the off-line columns only). Computed in the metric's square-root space (Y, sqrt(w) Cb,
+    sqrt(w) Cr), where its products are plain dot products."""
+    vectors = _root_metric32(chroma_weight) @ np.stack([F, B, colour_minus_B])  # (3, 3, m)
+    # every dot product of f, b, c per column (one product for the few columns)
+    gram = (vectors[:, None] * vectors[None]).sum(2)
     ff, fb, fc, bb, bc, cc = (gram[0, 0], gram[0, 1], gram[0, 2], gram[1, 1], gram[1, 2],
                               gram[2, 2])
     # normal equations of c = u f - alpha b in (u, alpha); u = alpha s
@@ -140,7 +142,7 @@ def _shaded_alpha(alpha: NDArray[np.float32], colour_minus_B: NDArray[np.float32
     rest2 = cc - shaded * line_c
     # only where a shade explains the colour (a background mean that mixes two backgrounds
     # leaves the colour off both models)
-    take = solvable & (rest2 < _EXPLAINED * residual2[off_line])
+    take = solvable & (rest2 < _EXPLAINED * residual2)
     out = alpha.copy()
     out[off_line] = np.where(take, np.maximum(alpha[off_line], shaded), alpha[off_line])
     return out
