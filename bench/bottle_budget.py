@@ -475,6 +475,28 @@ def main() -> int:
     return 0
 
 
+def add_source_arguments(parser: argparse.ArgumentParser, poses: int) -> None:
+    """The experiment scripts' frame source: a pour BAG or ``--renders MODE``."""
+    parser.add_argument('bag', nargs='?', type=Path)
+    parser.add_argument('--renders', choices=('plain', 'noise', 'jpeg'), default=None)
+    parser.add_argument('--poses', type=int, default=poses)
+
+
+def open_source(args: argparse.Namespace, script: str,
+                params: Path) -> tuple[StereoRig, Iterator[Frame]] | None:
+    """The rig and frames of ``args`` (:func:`add_source_arguments`); None after a one-line
+    error on stderr naming ``script`` and the problem."""
+    if (args.bag is None) == (args.renders is None):
+        sys.stderr.write(f'{script}: give a BAG or --renders MODE\n')
+        return None
+    if args.renders is not None:
+        return StereoRig.default(), render_frames(args.renders, args.poses)
+    if not (args.bag / 'metadata.yaml').is_file():
+        sys.stderr.write(f'{script}: {args.bag} is not a rosbag2 folder\n')
+        return None
+    return _bag_rig(args.bag), bag_frames(args.bag, params)
+
+
 def _bag_rig(bag: Path) -> StereoRig:
     from ts_rosbag import open_bag
     from ts_tracker import conversions as conv

@@ -33,7 +33,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from bottle_budget import _bag_rig, bag_frames, render_frames
+from bottle_budget import add_source_arguments, open_source
 
 from ts_sim.shapes import BOTTLE_CENTROID
 from ts_tracker import segmentation as segmentation_module
@@ -147,20 +147,12 @@ def report(rows: np.ndarray) -> None:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('bag', nargs='?', type=Path)
-    parser.add_argument('--renders', choices=('plain', 'noise', 'jpeg'), default=None)
-    parser.add_argument('--poses', type=int, default=60)
+    add_source_arguments(parser, poses=60)
     args = parser.parse_args()
-    if (args.bag is None) == (args.renders is None):
-        sys.stderr.write('bottle_end_ellipses: give a BAG or --renders MODE\n')
+    opened = open_source(args, 'bottle_end_ellipses', PARAMS)
+    if opened is None:
         return 2
-    if args.bag is not None:
-        if not (args.bag / 'metadata.yaml').is_file():
-            sys.stderr.write(f'bottle_end_ellipses: {args.bag} is not a rosbag2 folder\n')
-            return 2
-        rig, source = _bag_rig(args.bag), bag_frames(args.bag, PARAMS)
-    else:
-        rig, source = StereoRig.default(), render_frames(args.renders, args.poses)
+    rig, source = opened
     rows = measure(source, rig)
     if not len(rows):
         sys.stderr.write('bottle_end_ellipses: no tipped frame with the bottle in both views\n')
