@@ -55,50 +55,37 @@ def measure(source, rig: StereoRig) -> np.ndarray:
     config = pipeline_config_from_parameters(load_parameters(PARAMS)).tracker
     segmenter = segmentation_module.ViewSegmenter(config.objects, config.segmentation)
     tracker = StereoTracker(rig, config)
-    captured: list[tuple[np.ndarray, tuple[int, int], object]] = []
-    blob_from_mask = segmentation_module.blob_from_mask
-
-    def capturing(mask, offset):
-        blob = blob_from_mask(mask, offset)
-        captured.append((mask, offset, blob))
-        return blob
-
-    segmentation_module.blob_from_mask = capturing
     rows = []
-    try:
-        for left, right, pan, tilt, position, axis in source:
-            if math.degrees(math.acos(min(1.0, abs(float(axis[2]))))) < 60.0:
-                continue
-            pose = tracker.process(0.0, left, right, pan, tilt).objects.get('green')
-            if pose is None:
-                continue
-            poses = camera_poses(pan, tilt, config.geometry)
-            bottom = position - BOTTLE_CENTROID * HEIGHT * axis
-            top = bottom + HEIGHT * axis
-            cyclops = 0.5 * (poses['camera_left'][:3, 3] + poses['camera_right'][:3, 3])
-            sight = (position - cyclops) / np.linalg.norm(position - cyclops)
-            measured = pose.axis if float(pose.axis @ axis) >= 0.0 else -pose.axis
-            # the tracker's elevation error (the same sight line for both)
-            row = [math.degrees(math.asin(float(np.clip(measured @ sight, -1.0, 1.0)))
-                                - math.asin(float(np.clip(axis @ sight, -1.0, 1.0))))]
-            for image, camera, frame in ((left, rig.left, 'camera_left'),
-                                         (right, rig.right, 'camera_right')):
-                row += _view(segmenter, captured, image, camera, poses[frame], bottom, top,
-                             axis)
-            if len(row) == 17:
-                rows.append(row)
-    finally:
-        segmentation_module.blob_from_mask = blob_from_mask
+    for left, right, pan, tilt, position, axis in source:
+        if math.degrees(math.acos(min(1.0, abs(float(axis[2]))))) < 60.0:
+            continue
+        pose = tracker.process(0.0, left, right, pan, tilt).objects.get('green')
+        if pose is None:
+            continue
+        poses = camera_poses(pan, tilt, config.geometry)
+        bottom = position - BOTTLE_CENTROID * HEIGHT * axis
+        top = bottom + HEIGHT * axis
+        cyclops = 0.5 * (poses['camera_left'][:3, 3] + poses['camera_right'][:3, 3])
+        sight = (position - cyclops) / np.linalg.norm(position - cyclops)
+        measured = pose.axis if float(pose.axis @ axis) >= 0.0 else -pose.axis
+        # the tracker's elevation error (the same sight line for both)
+        row = [math.degrees(math.asin(float(np.clip(measured @ sight, -1.0, 1.0)))
+                            - math.asin(float(np.clip(axis @ sight, -1.0, 1.0))))]
+        for image, camera, frame in ((left, rig.left, 'camera_left'),
+                                     (right, rig.right, 'camera_right')):
+            row += _view(segmenter, image, camera, poses[frame], bottom, top,
+                         axis)
+        if len(row) == 17:
+            rows.append(row)
     return np.array(rows)
 
 
-def _view(segmenter, captured, image: np.ndarray, camera: PinholeCamera, T_world_camera,
+def _view(segmenter, image: np.ndarray, camera: PinholeCamera, T_world_camera,
           bottom: np.ndarray, top: np.ndarray, axis: np.ndarray) -> list[float]:
-    captured.clear()
     blobs = segmenter.detect(image).blobs.get('green')
     if not blobs:
         return []
-    coverage, origin = next((m, o) for m, o, b in captured if b is blobs[0])
+    coverage, origin = blobs[0].coverage, blobs[0].coverage_origin
     ends_camera = transform_points(invert_transform(T_world_camera), np.array([bottom, top]))
     ends = camera.project_raw(ends_camera)
     image_axis = ends[1] - ends[0]

@@ -9,7 +9,7 @@ import cv2
 import numpy as np
 import pytest
 
-from ts_tracker.bottle_ends import end_bulge
+from ts_tracker.bottle_ends import cap_darkness, end_bulge
 from ts_tracker.camera_model import StereoRig
 from ts_tracker.geometry import axis_angle_deg
 from ts_tracker.segmentation import SegmentationConfig
@@ -51,6 +51,61 @@ def test_the_bulge_fit_finds_the_end_ellipse(angle_deg: float, bulge: float) -> 
                                direction, 15.0, 50.0)
     assert s_c_mask == pytest.approx(30.3, abs=1.0)  # jagged edges
     assert end_bulge(coverage, origin, start, direction, 1.5, 50.0) is None  # too narrow
+
+
+def _bar_with_cap_face(angle: float, radius: float, face: float, end: float, cap_luma: float,
+                       supersample: int = 8) -> tuple[np.ndarray, np.ndarray]:
+    """(coverage, grey BGR image) of :func:`_bar_with_elliptic_end`'s bar (luma 120 on 110)
+    whose end is the outer half of a rim ellipse of semi-axis ``face`` centred ``face`` px
+    inside ``end``, the whole ellipse a cap face of luma ``cap_luma`` (the view facing the cap;
+    ``face`` 0: an end seen edge-on), both blurred by 0.7 px as a lens would."""
+    size = (100 * supersample, 120 * supersample)
+    v, u = (np.mgrid[0:size[0], 0:size[1]] + 0.5) / supersample
+    du, dv = u - 60.0, v - 50.0
+    s = du * math.cos(angle) + dv * math.sin(angle)
+    t = -du * math.sin(angle) + dv * math.cos(angle)
+    centre = end - face
+    in_face = ((s - centre) / max(face, 1e-9)) ** 2 + (t / radius) ** 2 <= 1.0
+    inside = ((np.abs(t) <= radius) & (s >= -40.0) & (s <= centre)) | (in_face & (s > centre))
+    luma = np.where(inside, np.where(in_face, cap_luma, 120.0), 110.0).astype(np.float32)
+    coverage = cv2.resize(inside.astype(np.float32), (120, 100), interpolation=cv2.INTER_AREA)
+    luma = cv2.resize(luma, (120, 100), interpolation=cv2.INTER_AREA)
+    coverage, luma = (cv2.GaussianBlur(x, (0, 0), 0.7) for x in (coverage, luma))
+    image = np.repeat(np.clip(np.rint(luma), 0, 255).astype(np.uint8)[:, :, None], 3, axis=2)
+    return coverage, image
+
+
+@pytest.mark.parametrize(('angle_deg', 'face'), [(0.0, 0.4), (0.0, 2.2), (23.0, 1.0),
+                                                  (-160.0, 3.5)])
+def test_the_cap_face_darkness_measures_the_face_width(angle_deg: float, face: float) -> None:
+    angle = math.radians(angle_deg)
+    coverage, image = _bar_with_cap_face(angle, 15.0, face, 30.3, cap_luma=70.0)
+    origin = (7, 11)
+    direction = np.array([math.cos(angle), math.sin(angle)])
+    start = np.array([59.5 + origin[0], 49.5 + origin[1]])
+    s_c, e, _ = end_bulge(coverage, origin, start, direction, 15.0, 50.0)
+    k = 0.0
+    a, depth, body = cap_darkness(image, coverage, origin, start, direction, 15.0, (s_c, e, k))
+    assert body == pytest.approx(120.0, abs=1.0)
+    # a = (body - cap luma) x the face's semi-axis: 50 x face
+    assert a == pytest.approx(50.0 * face, rel=0.1, abs=2.0)
+    if face >= 2.0:  # wider than the blur: the dip reaches the cap's luma
+        assert depth == pytest.approx(50.0, abs=5.0)
+    else:
+        assert depth < 50.0
+
+
+def test_no_cap_face_no_darkness() -> None:
+    # the view sees the body's side up to the end (the face turned away): a about 0; and a
+    # face as light as the body shows nothing either
+    for face, cap_luma in ((2.0, 120.0), (0.0, 70.0)):
+        coverage, image = _bar_with_cap_face(0.0, 15.0, face, 30.3, cap_luma=cap_luma)
+        origin = (7, 11)
+        start = np.array([59.5 + origin[0], 49.5 + origin[1]])
+        fit = end_bulge(coverage, origin, start, np.array([1.0, 0.0]), 15.0, 50.0)
+        a, depth, _ = cap_darkness(image, coverage, origin, start, np.array([1.0, 0.0]), 15.0,
+                                   (fit[0], fit[1], 0.0))
+        assert abs(a) < 2.0 and depth < 3.0, (face, cap_luma, a, depth)
 
 
 def _bottle_tracker(end_ellipses: bool) -> StereoTracker:

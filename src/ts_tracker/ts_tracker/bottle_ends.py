@@ -43,6 +43,15 @@ _STEP = 0.25
 # the fit's rms residual (px) beyond which an end is not used (occluded, cut, merged)
 _MAX_RESIDUAL_PX = 0.6
 _ELEVATIONS = np.radians(np.arange(-40.0, 40.001, 0.2))
+# the cap face: lines within 0.6 R of the axis (nearer the rim the body's sides shade it); the
+# body's luma 1.2-2.2 R inside the end (the face reaches 2 e <= R in for elevations <= 30 deg),
+# the background's 3-6 px beyond it
+_CAP_ACROSS = 0.6
+_CAP_BODY = (-2.2, -1.2)
+_CAP_BACKGROUND_PX = (3.0, 6.0)
+# a face is seen darker than the body when some line dips this much (8-bit luma) where the
+# silhouette covers the pixel (coverage >= 0.9)
+_CAP_MIN_DEPTH = 10.0
 
 
 def end_bulge(coverage: NDArray, origin: tuple[int, int], start: Array, outward: Array,
@@ -52,6 +61,25 @@ def end_bulge(coverage: NDArray, origin: tuple[int, int], start: Array, outward:
     to it, |t| <= 0.8 ``radius_px`` across, fitted with s_c + e sqrt(1 - (t / R)^2) + k t.
     ``coverage`` is the silhouette's coverage (float in [0, 1], or a 0/255 mask) whose first
     pixel is ``origin``; None when fewer than 5 lines fit."""
+    fit = _fit_end(coverage, origin, start, outward, radius_px, reach_px)
+    return None if fit is None else (fit[0], fit[1], fit[3])
+
+
+def _lines(image: NDArray, origin: tuple[int, int], start: Array, outward: Array,
+           offsets: Array, along: Array, border: int) -> NDArray[np.float32]:
+    """(lines, samples): ``image`` (one channel) sampled along lines parallel to ``outward`` at
+    ``offsets`` across it, ``along`` it from ``start`` (raw pixels; ``image``'s first pixel is
+    ``origin``), in one remap."""
+    normal = np.array([-outward[1], outward[0]])
+    u = start[0] - origin[0] + along[None, :] * outward[0] + offsets[:, None] * normal[0]
+    v = start[1] - origin[1] + along[None, :] * outward[1] + offsets[:, None] * normal[1]
+    return cv2.remap(np.ascontiguousarray(image, dtype=np.float32), u.astype(np.float32),
+                     v.astype(np.float32), cv2.INTER_LINEAR, borderMode=border, borderValue=0)
+
+
+def _fit_end(coverage: NDArray, origin: tuple[int, int], start: Array, outward: Array,
+             radius_px: float, reach_px: float) -> tuple[float, float, float, float] | None:
+    """(s_c, e, k, rms residual) of :func:`end_bulge`'s fit."""
     if radius_px < 2.0:
         return None
     scale = 1.0 / 255.0 if coverage.dtype == np.uint8 else 1.0
@@ -59,31 +87,78 @@ def end_bulge(coverage: NDArray, origin: tuple[int, int], start: Array, outward:
     if len(offsets) < 5:
         return None
     along = np.arange(0.5 * _STEP, reach_px, _STEP)  # midpoints: the sum is the integral
-    normal = np.array([-outward[1], outward[0]])
-    # every line's samples in one remap (rows: lines)
-    u = start[0] - origin[0] + along[None, :] * outward[0] + offsets[:, None] * normal[0]
-    v = start[1] - origin[1] + along[None, :] * outward[1] + offsets[:, None] * normal[1]
-    samples = cv2.remap(np.ascontiguousarray(coverage, dtype=np.float32), u.astype(np.float32),
-                        v.astype(np.float32), cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
-                        borderValue=0)
+    samples = _lines(coverage, origin, start, outward, offsets, along, cv2.BORDER_CONSTANT)
     ends = samples.sum(axis=1) * (_STEP * scale)
     basis = np.column_stack([np.ones_like(offsets),
                              np.sqrt(np.clip(1.0 - (offsets / radius_px) ** 2, 0.0, 1.0)),
                              offsets])
     coefficients, *_ = np.linalg.lstsq(basis, ends, rcond=None)
     residual = float(np.sqrt(np.mean((basis @ coefficients - ends) ** 2)))
-    return float(coefficients[0]), float(coefficients[1]), residual
+    return (float(coefficients[0]), float(coefficients[1]), float(coefficients[2]), residual)
+
+
+def cap_darkness(image_bgr: NDArray[np.uint8], coverage: NDArray, origin: tuple[int, int],
+                 start: Array, outward: Array, radius_px: float,
+                 end: tuple[float, float, float]) -> tuple[float, float, float] | None:
+    """(a, depth, body luma) of the end cap face seen at the silhouette end ``end`` = (s_c, e,
+    k) (:func:`end_bulge`'s fit along ``outward`` from ``start``; ``image_bgr`` and
+    ``coverage`` share the first pixel ``origin``).
+
+    A face that the light leaves darker than the body by dY (8-bit luma) is the full rim
+    ellipse, its width along a line at t across the axis 2 e sqrt(1 - (t / R)^2); the luma it
+    takes from what the coverage and the body and background lumas predict (alpha Y_body +
+    (1 - alpha) Y_background - Y, linear in the pixel mixing, so blur does not change it),
+    integrated along lines |t| <= 0.6 R and divided by the lines' sum of 2 sqrt(1 - (t / R)^2),
+    is a = dY e; 0 where the view sees the body's side instead (the face turned away). depth:
+    the median over the central lines of the deepest dip where the silhouette covers a pixel,
+    a lower bound of dY (equal to it once the face is wider than the blur). None when the lines
+    do not reach inside the body."""
+    s_c, e, k = end
+    offsets = np.arange(-_CAP_ACROSS * radius_px, _CAP_ACROSS * radius_px + 1e-9, 1.0)
+    width = 2.0 * np.sqrt(np.clip(1.0 - (offsets / radius_px) ** 2, 0.0, 1.0))
+    line_end = s_c + 0.5 * e * width + k * offsets  # each line's end (px from start)
+    first = float(line_end.min()) + _CAP_BODY[0] * radius_px
+    along = np.arange(max(first, 0.5 * _STEP), float(line_end.max()) + _CAP_BACKGROUND_PX[1],
+                      _STEP)
+    if len(offsets) < 3 or len(along) < 8:
+        return None
+    luma = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2GRAY)
+    y = _lines(luma, origin, start, outward, offsets, along, cv2.BORDER_REPLICATE)
+    alpha = _lines(coverage, origin, start, outward, offsets, along, cv2.BORDER_CONSTANT)
+    if coverage.dtype == np.uint8:
+        alpha *= np.float32(1.0 / 255.0)
+    alpha = np.clip(alpha, 0.0, 1.0)
+    rel = along[None, :] - line_end[:, None]
+    body = (rel >= _CAP_BODY[0] * radius_px) & (rel <= _CAP_BODY[1] * radius_px)
+    background = (rel >= _CAP_BACKGROUND_PX[0]) & (rel <= _CAP_BACKGROUND_PX[1])
+    counts = body.sum(axis=1), background.sum(axis=1)
+    if counts[0].min() < 4 or counts[1].min() < 4:
+        return None
+    y_body = (y * body).sum(axis=1) / counts[0]
+    y_background = (y * background).sum(axis=1) / counts[1]
+    region = (rel > _CAP_BODY[1] * radius_px) & (rel < _CAP_BACKGROUND_PX[0])
+    missing = alpha * y_body[:, None] + (1.0 - alpha) * y_background[:, None] - y
+    a = float((missing * region).sum() * _STEP / width.sum())
+    central = np.abs(offsets) <= 0.5 * _CAP_ACROSS * radius_px
+    dips = np.where(region & (alpha >= 0.9), y_body[:, None] - y, -np.inf).max(axis=1)
+    depth = float(np.median(dips[central])) if central.any() else 0.0
+    return a, max(depth, 0.0), float(y_body.mean())
 
 
 class BottleEnds:
     """Refines the elevation of a bottle's measured axis from both views' bottom-end ellipses."""
 
     def __init__(self, model: BottleModel, rig: StereoRig, bulge_px: float = 0.7,
-                 elevation_std_deg: float = 20.0) -> None:
+                 elevation_std_deg: float = 20.0, cap_face: bool = True,
+                 cap_noise: tuple[float, float] = (3.0, 0.15)) -> None:
         self.model = model
         self.rig = rig
         self.bulge_px = bulge_px
         self.elevation_std = math.radians(elevation_std_deg)
+        # the cap face's a: noise (8-bit luma x px) and relative error (its thin faces come out
+        # up to a third short, where the coverage of an edge-on end errs; seed 11's pour)
+        self.cap_face = cap_face
+        self.cap_noise = cap_noise
         self._bottom_radius = float(model.rings[0, 0])
         self._below_reference = model.reference_fraction * model.height
 
@@ -113,20 +188,47 @@ class BottleEnds:
             offset = bottom_raw - blob.centroid
             outward = blob.axis if float(offset @ blob.axis) >= 0.0 else -blob.axis
             radius_px = self._bottom_radius * camera.fx / float(point[2])
-            fit = end_bulge(blob.coverage, blob.coverage_origin, blob.centroid, outward,
-                            radius_px, float(offset @ outward) + 3.0 * radius_px + 6.0)
-            if fit is None or fit[2] > _MAX_RESIDUAL_PX:
+            fit = _fit_end(blob.coverage, blob.coverage_origin, blob.centroid, outward,
+                           radius_px, float(offset @ outward) + 3.0 * radius_px + 6.0)
+            if fit is None or fit[3] > _MAX_RESIDUAL_PX:
                 return None
-            bulges.append((fit[1], eye))
+            cap = None
+            if self.cap_face and blob.image is not None:
+                cap = cap_darkness(blob.image, blob.coverage, blob.coverage_origin,
+                                   blob.centroid, outward, radius_px, fit[:3])
+            bulges.append((fit[1], eye, cap))
         # Predicted bulges for every candidate elevation: the bottom point moves with it.
         axes = (np.cos(_ELEVATIONS)[:, None] * across + np.sin(_ELEVATIONS)[:, None] * sight)
         bottoms = centre - self._below_reference * axes
         cost = ((_ELEVATIONS - measured) / self.elevation_std) ** 2
-        for e, eye in bulges:
+        faces = []  # per view: the cap face's width e if the view faces it, else 0
+        for e, eye, _ in bulges:
             rays = bottoms - eye
             distance = np.linalg.norm(rays, axis=1)
             depth = rays[:, 2]
-            predicted = (self._bottom_radius * self.rig.left.fx / depth
-                         * np.abs(np.einsum('kc,kc->k', axes, rays)) / distance)
-            cost = cost + ((e - predicted) / self.bulge_px) ** 2
+            # sin of the view's elevation, positive where it sees the bottom's outer face
+            sine = np.einsum('kc,kc->k', axes, rays) / distance
+            radius = self._bottom_radius * self.rig.left.fx / depth
+            cost = cost + ((e - radius * np.abs(sine)) / self.bulge_px) ** 2
+            faces.append(radius * np.maximum(sine, 0.0))
+        caps = [cap for _, _, cap in bulges]
+        if all(cap is not None for cap in caps):
+            cost = cost + self._cap_cost(caps, faces)
         return axes[int(np.argmin(cost))]
+
+    def _cap_cost(self, caps: list[tuple[float, float, float]], faces: list[Array]) -> Array:
+        """The cap face's cost per candidate elevation: both views' a (:func:`cap_darkness`)
+        against dY x the face width each view would see, dY (one face, the same luma in both
+        views) fitted per candidate between the deepest dip and the body's luma; zero when
+        neither view sees a face darker than the body (a face as light as it shows nothing)."""
+        a = np.array([cap[0] for cap in caps])
+        lowest = max(cap[1] for cap in caps)
+        if lowest < _CAP_MIN_DEPTH:
+            return np.zeros_like(faces[0])
+        highest = max(lowest, max(cap[2] for cap in caps))
+        g = np.stack(faces)  # (views, candidates)
+        norm = (g * g).sum(axis=0)
+        contrast = np.clip((a[:, None] * g).sum(axis=0) / np.maximum(norm, 1e-12),
+                           0.9 * lowest, highest)
+        sigma = self.cap_noise[0] + self.cap_noise[1] * np.abs(a)
+        return (((a[:, None] - contrast * g) / sigma[:, None]) ** 2).sum(axis=0)

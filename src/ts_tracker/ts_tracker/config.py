@@ -60,6 +60,8 @@ _DESCRIPTIONS = {
                                    '0: never)',
     'stereo.end_ellipse_elevation_std_deg': 'assumed error of an elevation from the end '
                                              'ellipses (deg); the bottle prior averages over it',
+    'stereo.end_cap_face': 'with the end ellipses, also use the bottom cap face a view sees '
+                           'darker than the body (which views face it, and how wide it is)',
     'stereo.right_search_window': 'search the right view only where a blob can match a left one '
                                    '(rows, disparities; faster; false: the whole view)',
     'saliency.window_s': 'sliding window of the saliency variances (s)',

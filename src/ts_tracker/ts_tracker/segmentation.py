@@ -10,6 +10,7 @@ full-resolution mask.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from collections.abc import Sequence
@@ -148,6 +149,8 @@ class Blob:
     # the mask or coverage the moments came from, and its first pixel (for shape cues)
     coverage: NDArray | None = field(default=None, compare=False, repr=False)
     coverage_origin: tuple[int, int] = (0, 0)
+    # the view's BGR pixels under ``coverage`` (a view of the image, not a copy), when refined
+    image: NDArray[np.uint8] | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass
@@ -290,6 +293,12 @@ def blob_from_mask(mask: NDArray, offset: tuple[int, int]) -> Blob | None:
     )
 
 
+def _with_image(blob: Blob | None, image_bgr: NDArray[np.uint8]) -> Blob | None:
+    """``blob`` with the pixels under its coverage, for cues inside the silhouette (a bottle's
+    end cap face)."""
+    return None if blob is None else dataclasses.replace(blob, image=image_bgr)
+
+
 def _reaches(contour: NDArray[np.int32], edges: tuple[int | None, ...]) -> bool:
     """Whether ``contour``'s bounding box reaches any of the edges (first column, first row,
     end column, end row; None: no such edge)."""
@@ -430,7 +439,7 @@ class ViewSegmenter:
                 outlines, _ = cv2.findContours(fine, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
                 cv2.drawContours(fine, outlines, -1, 255, thickness=cv2.FILLED)
             if not self.config.linear_edges:
-                return blob_from_mask(fine, (u0, v0))
+                return _with_image(blob_from_mask(fine, (u0, v0)), image_bgr[v0:v1, u0:u1])
             weights = fine.astype(np.float32) / 255.0
         if self.config.linear_edges:
             weights = linear_coverage(image_bgr[v0:v1, u0:u1], weights,
@@ -440,4 +449,4 @@ class ViewSegmenter:
                                       shade_max=self.config.shade_max,
                                       shade_residual=self.config.shade_residual)
             weights = cv2.bitwise_and(weights, weights, mask=support)
-        return blob_from_mask(weights, (u0, v0))
+        return _with_image(blob_from_mask(weights, (u0, v0)), image_bgr[v0:v1, u0:u1])

@@ -36,7 +36,8 @@ class StereoConfig:
     ``right_search_window`` the right view is searched only where a blob can match one of the
     left view's (rows and disparities; faster, the same pairs). A bottle's axis within
     ``end_ellipse_max_deg`` of the epipolar plane gets its elevation from both views' bottom-end
-    ellipses (:mod:`ts_tracker.bottle_ends`; 0: never)."""
+    ellipses (:mod:`ts_tracker.bottle_ends`; 0: never), and with ``end_cap_face`` also from
+    the bottom's cap face where a view sees it darker than the body."""
 
     epipolar_tolerance_px: float = 3.0
     epipolar_fraction: float = 0.25
@@ -49,6 +50,7 @@ class StereoConfig:
     right_search_window: bool = True
     end_ellipse_max_deg: float = 30.0
     end_ellipse_elevation_std_deg: float = 4.0
+    end_cap_face: bool = True
 
     def __post_init__(self) -> None:
         if self.epipolar_tolerance_px <= 0.0 or not (0.0 < self.min_depth_m < self.max_depth_m):

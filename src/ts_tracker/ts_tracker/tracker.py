@@ -146,7 +146,8 @@ class StereoTracker:
                 model = BottleModel(o.size_m[0], o.size_m[2], tuple(o.profile))
                 self._priors[o.name] = BottlePrior(
                     model, rig, self.config.stereo.axis_elevation_std_deg)
-                self._bottle_ends[o.name] = BottleEnds(model, rig)
+                self._bottle_ends[o.name] = BottleEnds(
+                    model, rig, cap_face=self.config.stereo.end_cap_face)
             elif o.shape != 'none':
                 self._priors[o.name] = ShapePrior(ShapeModel(o.shape, tuple(o.size_m)), rig)
         self._last_axis: dict[str, Array] = {}
