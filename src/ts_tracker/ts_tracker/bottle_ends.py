@@ -47,6 +47,7 @@ _ELEVATIONS = np.radians(np.arange(-40.0, 40.001, 0.2))
 # body's luma 1.2-2.2 R inside the end (the face reaches 2 e <= R in for elevations <= 30 deg),
 # the background's 3-6 px beyond it
 _CAP_ACROSS = 0.6
+_CAP_STEP = 0.5  # px along the lines (a bilinear sampling's integral)
 _CAP_BODY = (-2.2, -1.2)
 _CAP_BACKGROUND_PX = (3.0, 6.0)
 # a face is seen darker than the body when some line dips this much (8-bit luma) where the
@@ -118,30 +119,32 @@ def cap_darkness(image_bgr: NDArray[np.uint8], coverage: NDArray, origin: tuple[
     width = 2.0 * np.sqrt(np.clip(1.0 - (offsets / radius_px) ** 2, 0.0, 1.0))
     line_end = s_c + 0.5 * e * width + k * offsets  # each line's end (px from start)
     first = float(line_end.min()) + _CAP_BODY[0] * radius_px
-    along = np.arange(max(first, 0.5 * _STEP), float(line_end.max()) + _CAP_BACKGROUND_PX[1],
-                      _STEP)
+    along = np.arange(max(first, 0.5 * _CAP_STEP),
+                      float(line_end.max()) + _CAP_BACKGROUND_PX[1], _CAP_STEP)
     if len(offsets) < 3 or len(along) < 8:
         return None
-    luma = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2GRAY)
-    y = _lines(luma, origin, start, outward, offsets, along, cv2.BORDER_REPLICATE)
-    alpha = _lines(coverage, origin, start, outward, offsets, along, cv2.BORDER_CONSTANT)
-    if coverage.dtype == np.uint8:
-        alpha *= np.float32(1.0 / 255.0)
-    alpha = np.clip(alpha, 0.0, 1.0)
+    # luma and coverage sampled together (one remap of a 2-channel image)
+    scale = np.float32(1.0 / 255.0) if coverage.dtype == np.uint8 else np.float32(1.0)
+    planes = cv2.merge([cv2.cvtColor(image_bgr, cv2.COLOR_BGR2GRAY).astype(np.float32),
+                        coverage.astype(np.float32) * scale])
+    samples = _lines(planes, origin, start, outward, offsets, along, cv2.BORDER_REPLICATE)
+    y, alpha = samples[..., 0], np.clip(samples[..., 1], 0.0, 1.0)
     rel = along[None, :] - line_end[:, None]
     body = (rel >= _CAP_BODY[0] * radius_px) & (rel <= _CAP_BODY[1] * radius_px)
     background = (rel >= _CAP_BACKGROUND_PX[0]) & (rel <= _CAP_BACKGROUND_PX[1])
     counts = body.sum(axis=1), background.sum(axis=1)
-    if counts[0].min() < 4 or counts[1].min() < 4:
+    if counts[0].min() < 2 or counts[1].min() < 2:
         return None
     y_body = (y * body).sum(axis=1) / counts[0]
     y_background = (y * background).sum(axis=1) / counts[1]
     region = (rel > _CAP_BODY[1] * radius_px) & (rel < _CAP_BACKGROUND_PX[0])
-    missing = alpha * y_body[:, None] + (1.0 - alpha) * y_background[:, None] - y
-    a = float((missing * region).sum() * _STEP / width.sum())
+    below_body = y_body[:, None] - y
+    # missing luma: alpha Y_body + (1 - alpha) Y_background - Y
+    missing = below_body - (1.0 - alpha) * (y_body - y_background)[:, None]
+    a = float((missing * region).sum() * _CAP_STEP / width.sum())
     central = np.abs(offsets) <= 0.5 * _CAP_ACROSS * radius_px
-    dips = np.where(region & (alpha >= 0.9), y_body[:, None] - y, -np.inf).max(axis=1)
-    depth = float(np.median(dips[central])) if central.any() else 0.0
+    dips = np.sort(np.where(region & (alpha >= 0.9), below_body, -np.inf)[central].max(axis=1))
+    depth = float(dips[len(dips) // 2]) if len(dips) else 0.0
     return a, max(depth, 0.0), float(y_body.mean())
 
 
