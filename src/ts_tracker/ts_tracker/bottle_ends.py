@@ -16,10 +16,21 @@ from the centroid outwards: for a linearly matted edge that integral is where th
 silhouette, exactly; and those ends, at offsets t across the axis, are fitted with
 s(t) = s_c + e sqrt(1 - (t / R)^2) + k t (k: the ellipse's skew under perspective). The bottom
 end is used: its rim is the body's, the top one (the neck's) is a third as wide and was no use.
-The elevation is then the one whose predicted bottom-end ellipses fit both views' e best,
-weighted against the two-cue elevation (``bench/bottle_end_ellipses.py`` measured the cue: fitted
-e within 0.5-0.7 px of the true one on the pour bags, JPEG 75).
-No ROS, numpy and OpenCV only.
+The elevation is then the one whose predicted bottom-end ellipses fit both views' e best (a
+Cauchy loss: the fitted e errs by 0.5-0.7 px typically, ``bench/bottle_end_ellipses.py``, but
+by 1.5-2.8 px where JPEG's blocks move the matted edge of an end seen nearly edge-on), weighted
+against the two-cue elevation.
+
+A third cue is inside the silhouette: the bottom's cap face. A view that faces it (the eye on
+the outer side of the cap's plane) sees the whole rim ellipse, 2 e wide along the axis, and a
+flat face turned from the light is darker than the body beside it. :func:`cap_darkness` integrates the luma it takes from
+what the coverage, the body's and the background's lumas predict; that is dY e for a face dY
+darker than the body, about 0 for a view that sees the body's side instead. Which views see a
+dark face gives the elevation's sign per view, and the two views' amounts, with dY common to
+both and fitted per candidate elevation, its size (on seed 11's pour dY was 41-55 luma levels,
+and a within 0.2 px x dY of the true e, against 0.7 px for the silhouette's e). Where neither
+view sees a face darker than the body (a face turned away from both, or lit like the body) the
+cue abstains. No ROS, numpy and OpenCV only.
 """
 
 from __future__ import annotations
