@@ -38,7 +38,8 @@ def _tilt(angle: float, yaw: float = 0.0) -> np.ndarray:
     return np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]]) @ about_x
 
 
-def _scenes(poses: int, seed: int, tilts_deg: tuple[float, float]) -> Iterator[tuple]:
+def _scenes(poses: int, seed: int, tilts_deg: tuple[float, float],
+            yaw: float = 0.5) -> Iterator[tuple]:
     rig = StereoRig.default()
     rng = np.random.default_rng(seed)
     room = default_room(rng, 0.75)
@@ -46,7 +47,7 @@ def _scenes(poses: int, seed: int, tilts_deg: tuple[float, float]) -> Iterator[t
     faces = tuple(object_faces('bottle', SIZE))
     for _ in range(poses):
         rotation = _tilt(math.radians(rng.uniform(*tilts_deg)) * rng.choice([-1.0, 1.0]),
-                         rng.uniform(-0.5, 0.5))
+                         rng.uniform(-yaw, yaw))
         position = np.array([rng.uniform(-0.15, 0.25), rng.uniform(-0.3, 0.2),
                              0.75 + rng.uniform(0.12, 0.2)])
         scene = [SceneObject('green', faces, COLOURS_BGR['green'], rotation, position)]
@@ -95,3 +96,26 @@ def test_the_neck_end_is_found_whichever_way_up() -> None:
             assert float((R_world_rect @ rig.left.R.T @ upwards) @ axis) > 0.9
             checked += 1
     assert checked >= 10
+
+
+def test_the_cap_face_gives_the_tipped_bottle_its_elevation() -> None:
+    """A bottle tipped 75-88 deg lies nearly along the baseline, where the two-cue axis has
+    only the ends' disparity for its tilt towards the cameras; the bottom's cap face, dark
+    where a view faces it (ts_sim's light), tells which views face it and how wide it is."""
+    linear = {**PRIOR, 'segmentation.linear_edges': True, 'stereo.end_ellipse_max_deg': 30.0}
+    trackers = {cap: StereoTracker(StereoRig.default(), pipeline_config_from_parameters(
+        {**linear, 'stereo.end_cap_face': cap}).tracker) for cap in (True, False)}
+    errors: dict[bool, list[float]] = {True: [], False: []}
+    # turned by at most 6 deg about z: within a few degrees of the line of sight's normal
+    for _, images, pan, tilt, _, axis in _scenes(40, 5, (75.0, 88.0), yaw=0.1):
+        for cap, tracker in trackers.items():
+            tracker.reset()
+            pose = tracker.process(0.0, images[0], images[1], pan, tilt).objects['green']
+            errors[cap].append(math.degrees(math.acos(min(1.0, abs(float(pose.axis @ axis))))))
+    with_cap, without = (np.array(errors[c]) for c in (True, False))
+    print(f'tipped bottle axis error deg, with the cap face: median {np.median(with_cap):.2f}, '
+          f'p90 {np.percentile(with_cap, 90):.2f}; without: median {np.median(without):.2f}, '
+          f'p90 {np.percentile(without, 90):.2f}')
+    # seed 5: p90 2.93 against 4.86 deg (seeds 6-8: 3.10 / 3.84, 3.28 / 4.10, 2.64 / 3.95)
+    assert np.percentile(with_cap, 90) < 0.9 * np.percentile(without, 90)
+    assert np.median(with_cap) < min(np.median(without), 2.0)
