@@ -23,9 +23,10 @@ against the two-cue elevation.
 
 A third cue is inside the silhouette: the bottom's cap face. A view that faces it (the eye on
 the outer side of the cap's plane) sees the whole rim ellipse, 2 e wide along the axis, and a
-flat face turned from the light is darker than the body beside it. :func:`cap_darkness` integrates the luma it takes from
-what the coverage, the body's and the background's lumas predict; that is dY e for a face dY
-darker than the body, about 0 for a view that sees the body's side instead. Which views see a
+flat face turned from the light is darker than the body beside it. :func:`cap_darkness`
+integrates the luma it takes from what the coverage, the body's and the background's lumas
+predict; that is dY e for a face dY darker than the body, about 0 for a view that sees the
+body's side instead. Which views see a
 dark face gives the elevation's sign per view, and the two views' amounts, with dY common to
 both and fitted per candidate elevation, its size (on seed 11's pour dY was 41-55 luma levels,
 and a within 0.2 px x dY of the true e, against 0.7 px for the silhouette's e). Where neither
@@ -79,9 +80,9 @@ def end_bulge(coverage: NDArray, origin: tuple[int, int], start: Array, outward:
 
 def _lines(image: NDArray, origin: tuple[int, int], start: Array, outward: Array,
            offsets: Array, along: Array, border: int) -> NDArray[np.float32]:
-    """(lines, samples): ``image`` (one channel) sampled along lines parallel to ``outward`` at
-    ``offsets`` across it, ``along`` it from ``start`` (raw pixels; ``image``'s first pixel is
-    ``origin``), in one remap."""
+    """(lines, samples[, channels]): ``image`` sampled (bilinear) along lines parallel to
+    ``outward`` at ``offsets`` across it, ``along`` it from ``start`` (raw pixels; ``image``'s
+    first pixel is ``origin``), in one remap."""
     normal = np.array([-outward[1], outward[0]])
     u = start[0] - origin[0] + along[None, :] * outward[0] + offsets[:, None] * normal[0]
     v = start[1] - origin[1] + along[None, :] * outward[1] + offsets[:, None] * normal[1]
@@ -215,7 +216,7 @@ class BottleEnds:
         axes = (np.cos(_ELEVATIONS)[:, None] * across + np.sin(_ELEVATIONS)[:, None] * sight)
         bottoms = centre - self._below_reference * axes
         cost = ((_ELEVATIONS - measured) / self.elevation_std) ** 2
-        faces = []  # per view: the cap face's width e if the view faces it, else 0
+        faces = []  # per view: the cap face's semi-axis e if the view faces it, else 0
         for e, eye, _ in bulges:
             rays = bottoms - eye
             distance = np.linalg.norm(rays, axis=1)
