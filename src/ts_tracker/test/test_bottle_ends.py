@@ -138,3 +138,19 @@ def test_end_ellipses_give_the_elevation_of_a_bottle_along_the_baseline(render, 
                           else axis_angle_deg(-pose.axis, axis))
     assert max(with_ends) < 2.0, with_ends
     assert np.mean(with_ends) < np.mean(without), (with_ends, without)
+
+
+def test_a_face_seen_dark_before_makes_candidates_that_would_show_it_unlikely() -> None:
+    from ts_tracker.bottle_ends import BottleEnds
+    from ts_tracker.bottle_prior import BottleModel
+
+    ends = BottleEnds(BottleModel(0.065, 0.2), StereoRig.default())
+    # per view, the face width three candidate elevations predict; neither view dips
+    faces = [np.array([0.0, 1.0, 2.0]), np.array([0.0, 0.0, 0.5])]
+    caps = [(0.5, 2.0, 120.0), (-0.3, 1.5, 118.0)]
+    assert not ends._cap_cost(caps, faces).any()  # no face seen yet: no opinion
+    ends._seen_contrast = 40.0  # a face seen 40 luma levels darker than the body
+    cost = ends._cap_cost(caps, faces)
+    assert cost[0] < 1.0 < cost[1] < cost[2]
+    ends.reset()
+    assert not ends._cap_cost(caps, faces).any()

@@ -31,7 +31,8 @@ dark face gives the elevation's sign per view, and the two views' amounts, with 
 both and fitted per candidate elevation, its size (on seed 11's pour dY was 41-55 luma levels,
 and a within 0.2 px x dY of the true e, against 0.7 px for the silhouette's e). Where neither
 view sees a face darker than the body (a face turned away from both, or lit like the body) the
-cue abstains. No ROS, numpy and OpenCV only.
+cue abstains, unless the face has been seen dark before: its remembered contrast then makes the
+elevations at which a view would see it unlikely. No ROS, numpy and OpenCV only.
 """
 
 from __future__ import annotations
@@ -65,6 +66,10 @@ _CAP_BACKGROUND_PX = (3.0, 6.0)
 # a face is seen darker than the body when some line dips this much (8-bit luma) where the
 # silhouette covers the pixel (coverage >= 0.9)
 _CAP_MIN_DEPTH = 10.0
+# a face's contrast is remembered from a view that sees it at least this wide (px) and this
+# much darker than the body (luma), where its dip reaches the face's own luma
+_CAP_MEMORY_WIDTH_PX = 1.5
+_CAP_MEMORY_DEPTH = 20.0
 
 
 def end_bulge(coverage: NDArray, origin: tuple[int, int], start: Array, outward: Array,
@@ -174,8 +179,15 @@ class BottleEnds:
         # up to a third short, where the coverage of an edge-on end errs; seed 11's pour)
         self.cap_face = cap_face
         self.cap_noise = cap_noise
+        # dY of the last face seen clearly: where no view sees a dark face, the candidates that
+        # would show one (at half that contrast or more) are unlikely
+        self._seen_contrast: float | None = None
         self._bottom_radius = float(model.rings[0, 0])
         self._below_reference = model.reference_fraction * model.height
+
+    def reset(self) -> None:
+        """Forget the face's contrast (a new scene or light)."""
+        self._seen_contrast = None
 
     def refine(self, left: Blob, right: Blob, upwards: Array, centre: Array) -> Array | None:
         """The unit axis (3,) (bottom to top, left rectified frame) with the elevation that fits
@@ -229,23 +241,31 @@ class BottleEnds:
             cost = cost + np.log1p(((e - radius * np.abs(sine)) / self.bulge_px) ** 2)
             faces.append(radius * np.maximum(sine, 0.0))
         caps = [cap for _, _, cap in bulges]
-        if all(cap is not None for cap in caps):
-            cost = cost + self._cap_cost(caps, faces)
-        return axes[int(np.argmin(cost))]
+        if any(cap is None for cap in caps):
+            return axes[int(np.argmin(cost))]
+        best = int(np.argmin(cost + self._cap_cost(caps, faces)))
+        widths = [float(face[best]) for face in faces]
+        view = int(np.argmax(widths))
+        if widths[view] >= _CAP_MEMORY_WIDTH_PX and caps[view][1] >= _CAP_MEMORY_DEPTH:
+            self._seen_contrast = caps[view][0] / widths[view]
+        return axes[best]
 
     def _cap_cost(self, caps: list[tuple[float, float, float]], faces: list[Array]) -> Array:
         """The cap face's cost per candidate elevation: both views' a (:func:`cap_darkness`)
         against dY x the face width each view would see, dY (one face, the same luma in both
         views) fitted per candidate between the deepest dip and the body's luma; zero when
-        neither view sees a face darker than the body (a face as light as it shows nothing)."""
+        neither view sees a face darker than the body (a face as light as it shows nothing)
+        unless one was seen before: then dY is between half that contrast and all of it."""
         a = np.array([cap[0] for cap in caps])
-        lowest = max(cap[1] for cap in caps)
-        if lowest < _CAP_MIN_DEPTH:
+        deepest = max(cap[1] for cap in caps)
+        if deepest >= _CAP_MIN_DEPTH:
+            bounds = 0.9 * deepest, max(deepest, max(cap[2] for cap in caps))
+        elif self._seen_contrast is not None:
+            bounds = 0.5 * self._seen_contrast, self._seen_contrast
+        else:
             return np.zeros_like(faces[0])
-        highest = max(lowest, max(cap[2] for cap in caps))
         g = np.stack(faces)  # (views, candidates)
         norm = (g * g).sum(axis=0)
-        contrast = np.clip((a[:, None] * g).sum(axis=0) / np.maximum(norm, 1e-12),
-                           0.9 * lowest, highest)
+        contrast = np.clip((a[:, None] * g).sum(axis=0) / np.maximum(norm, 1e-12), *bounds)
         sigma = self.cap_noise[0] + self.cap_noise[1] * np.abs(a)
         return (((a[:, None] - contrast * g) / sigma[:, None]) ** 2).sum(axis=0)

@@ -166,6 +166,8 @@ class StereoTracker:
         self._last_axis.clear()
         for prior in self._priors.values():
             prior.reset()
+        for ends in self._bottle_ends.values():
+            ends.reset()
 
     def process(
         self, stamp: float, left_bgr: NDArray[np.uint8], right_bgr: NDArray[np.uint8],
