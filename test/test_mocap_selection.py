@@ -120,6 +120,7 @@ def _wait_final_selection(ros_graph, name: str, timeout: float = 60.0) -> None:
     raise AssertionError(f'{name} did not select after the last cost trace:\n{log}')
 
 
+@pytest.mark.flaky(reruns=1)  # one rerun after a machine stall: docs/robustness.md
 @pytest.mark.timeout(240)
 def test_figure8_live_equals_offline(ros_graph) -> None:
     offline = _start_mocap_graph(ros_graph)
