@@ -497,6 +497,46 @@ def open_source(args: argparse.Namespace, script: str,
     return _bag_rig(args.bag), bag_frames(args.bag, params)
 
 
+def tracked_tipped_frames(source: Iterator[Frame], rig: StereoRig, params: Path,
+                          ) -> Iterator[tuple[np.ndarray, np.ndarray, dict, np.ndarray,
+                                              np.ndarray, float]]:
+    """(left, right, camera poses, position, axis, the tracker's elevation error in deg) of the
+    frames of ``source`` with the bottle tipped 60 deg or more that the tracker (``params``)
+    tracked; the error is against the line of sight from the cameras' midpoint."""
+    config = pipeline_config_from_parameters(load_parameters(params)).tracker
+    tracker = tracker_module.StereoTracker(rig, config)
+    for left, right, pan, tilt, position, axis in source:
+        if math.degrees(math.acos(min(1.0, abs(float(axis[2]))))) < 60.0:
+            continue
+        pose = tracker.process(0.0, left, right, pan, tilt).objects.get('green')
+        if pose is None:
+            continue
+        poses = camera_poses(pan, tilt, config.geometry)
+        cyclops = 0.5 * (poses['camera_left'][:3, 3] + poses['camera_right'][:3, 3])
+        sight = (position - cyclops) / np.linalg.norm(position - cyclops)
+        measured = pose.axis if float(pose.axis @ axis) >= 0.0 else -pose.axis
+        error = math.degrees(math.asin(float(np.clip(measured @ sight, -1.0, 1.0)))
+                             - math.asin(float(np.clip(axis @ sight, -1.0, 1.0))))
+        yield left, right, poses, position, axis, error
+
+
+def tipped_experiment(script: str, description: str, params: Path, measure, report) -> int:
+    """The command line of an experiment on tipped frames: BAG or ``--renders``, then
+    ``report(measure(source, rig))``; exit 2 with a one-line error when nothing is measured."""
+    parser = argparse.ArgumentParser(description=description)
+    add_source_arguments(parser, poses=60)
+    opened = open_source(parser.parse_args(), script, params)
+    if opened is None:
+        return 2
+    rig, source = opened
+    rows = measure(source, rig)
+    if not len(rows):
+        sys.stderr.write(f'{script}: no tipped frame with the bottle in both views\n')
+        return 2
+    report(rows)
+    return 0
+
+
 def _bag_rig(bag: Path) -> StereoRig:
     from ts_rosbag import open_bag
     from ts_tracker import conversions as conv

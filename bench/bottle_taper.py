@@ -20,21 +20,18 @@ grid's. An earlier form of the cue (membership slabs, bundled bag) is in docs/tr
 
 from __future__ import annotations
 
-import argparse
 import math
 import sys
 from pathlib import Path
 
 import cv2
 import numpy as np
-from bottle_budget import add_source_arguments, open_source
+from bottle_budget import tipped_experiment, tracked_tipped_frames
 
 from ts_sim.shapes import BOTTLE_CENTROID
 from ts_tracker import segmentation as segmentation_module
 from ts_tracker.camera_model import PinholeCamera, StereoRig, invert_transform, transform_points
 from ts_tracker.config import load_parameters, pipeline_config_from_parameters
-from ts_tracker.head_kinematics import camera_poses
-from ts_tracker.tracker import StereoTracker
 
 PARAMS = Path(__file__).resolve().parents[1] / 'src/ts_tracker/config/objects/pour.yaml'
 RADIUS, HEIGHT, BODY = 0.0325, 0.2, 0.62  # the bundled bottle (m; body height fraction)
@@ -91,20 +88,9 @@ def relative_slope(widths: np.ndarray) -> np.ndarray:
 def measure(source, rig: StereoRig) -> np.ndarray:
     config = pipeline_config_from_parameters(load_parameters(PARAMS)).tracker
     segmenter = segmentation_module.ViewSegmenter(config.objects, config.segmentation)
-    tracker = StereoTracker(rig, config)
     rows = []
-    for left, right, pan, tilt, position, axis in source:
-        if math.degrees(math.acos(min(1.0, abs(float(axis[2]))))) < 60.0:
-            continue
-        pose = tracker.process(0.0, left, right, pan, tilt).objects.get('green')
-        if pose is None:
-            continue
-        poses = camera_poses(pan, tilt, config.geometry)
-        cyclops = 0.5 * (poses['camera_left'][:3, 3] + poses['camera_right'][:3, 3])
-        sight = (position - cyclops) / np.linalg.norm(position - cyclops)
-        measured = pose.axis if float(pose.axis @ axis) >= 0.0 else -pose.axis
-        row = [math.degrees(math.asin(float(np.clip(measured @ sight, -1.0, 1.0)))
-                            - math.asin(float(np.clip(axis @ sight, -1.0, 1.0))))]
+    for left, right, poses, position, axis, error in tracked_tipped_frames(source, rig, PARAMS):
+        row = [error]
         for image, camera, frame in ((left, rig.left, 'camera_left'),
                                      (right, rig.right, 'camera_right')):
             row += _view(segmenter, image, camera, poses[frame], position, axis)
@@ -162,19 +148,7 @@ def report(rows: np.ndarray) -> None:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    add_source_arguments(parser, poses=60)
-    args = parser.parse_args()
-    opened = open_source(args, 'bottle_taper', PARAMS)
-    if opened is None:
-        return 2
-    rig, source = opened
-    rows = measure(source, rig)
-    if not len(rows):
-        sys.stderr.write('bottle_taper: no tipped frame with the bottle in both views\n')
-        return 2
-    report(rows)
-    return 0
+    return tipped_experiment('bottle_taper', __doc__.splitlines()[0], PARAMS, measure, report)
 
 
 if __name__ == '__main__':
