@@ -175,9 +175,9 @@ class BottleEnds:
         self.rig = rig
         self.bulge_px = bulge_px
         self.elevation_std = math.radians(elevation_std_deg)
+        self.cap_face = cap_face
         # the cap face's a: noise (8-bit luma x px) and relative error (its thin faces come out
         # up to a third short, where the coverage of an edge-on end errs; seed 11's pour)
-        self.cap_face = cap_face
         self.cap_noise = cap_noise
         # dY of the last face seen clearly: where no view sees a dark face, the candidates that
         # would show one (at half that contrast or more) are unlikely

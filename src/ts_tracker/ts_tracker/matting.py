@@ -160,13 +160,12 @@ def _metric32(chroma_weight: float) -> NDArray[np.float32]:
 
 
 @functools.lru_cache(maxsize=8)
-def _kernel(band_px: int) -> NDArray[np.uint8]:
-    return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * band_px + 1, 2 * band_px + 1))
-
-
-
-@functools.lru_cache(maxsize=8)
 def _root_metric32(chroma_weight: float) -> NDArray[np.float32]:
     """L with L^T L = :func:`colour_metric` (BGR -> Y, sqrt(w) Cb, sqrt(w) Cr)."""
     root = np.diag([1.0, np.sqrt(chroma_weight), np.sqrt(chroma_weight)])
     return (root @ _BGR_TO_YCC).astype(np.float32)
+
+
+@functools.lru_cache(maxsize=8)
+def _kernel(band_px: int) -> NDArray[np.uint8]:
+    return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * band_px + 1, 2 * band_px + 1))

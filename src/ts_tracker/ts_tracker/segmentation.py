@@ -10,7 +10,6 @@ full-resolution mask.
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import math
 from collections.abc import Sequence
@@ -251,9 +250,11 @@ def soft_membership(
     return out
 
 
-def blob_from_mask(mask: NDArray, offset: tuple[int, int]) -> Blob | None:
+def blob_from_mask(mask: NDArray, offset: tuple[int, int],
+                   image: NDArray[np.uint8] | None = None) -> Blob | None:
     """Centroid, area and principal axis of a mask whose top-left pixel is ``offset``: a 0/255
-    uint8 mask, or float32 weights in [0, 1] (weighted moments)."""
+    uint8 mask, or float32 weights in [0, 1] (weighted moments); ``image``: the view's pixels
+    under the mask, kept with the blob."""
     binary = mask.dtype == np.uint8
     m = cv2.moments(mask, binaryImage=binary)
     area = m['m00']
@@ -290,13 +291,8 @@ def blob_from_mask(mask: NDArray, offset: tuple[int, int]) -> Blob | None:
         extent=(float(along.min()) + shift - 0.5, float(along.max()) + shift + 0.5),
         coverage=mask,
         coverage_origin=(int(offset[0]), int(offset[1])),
+        image=image,
     )
-
-
-def _with_image(blob: Blob | None, image_bgr: NDArray[np.uint8]) -> Blob | None:
-    """``blob`` with the pixels under its coverage, for cues inside the silhouette (a bottle's
-    end cap face)."""
-    return None if blob is None else dataclasses.replace(blob, image=image_bgr)
 
 
 def _reaches(contour: NDArray[np.int32], edges: tuple[int | None, ...]) -> bool:
@@ -439,7 +435,7 @@ class ViewSegmenter:
                 outlines, _ = cv2.findContours(fine, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
                 cv2.drawContours(fine, outlines, -1, 255, thickness=cv2.FILLED)
             if not self.config.linear_edges:
-                return _with_image(blob_from_mask(fine, (u0, v0)), image_bgr[v0:v1, u0:u1])
+                return blob_from_mask(fine, (u0, v0), image_bgr[v0:v1, u0:u1])
             weights = fine.astype(np.float32) / 255.0
         if self.config.linear_edges:
             weights = linear_coverage(image_bgr[v0:v1, u0:u1], weights,
@@ -449,4 +445,5 @@ class ViewSegmenter:
                                       shade_max=self.config.shade_max,
                                       shade_residual=self.config.shade_residual)
             weights = cv2.bitwise_and(weights, weights, mask=support)
-        return _with_image(blob_from_mask(weights, (u0, v0)), image_bgr[v0:v1, u0:u1])
+        # the pixels too, for cues inside the silhouette (a bottle's end cap face)
+        return blob_from_mask(weights, (u0, v0), image_bgr[v0:v1, u0:u1])
