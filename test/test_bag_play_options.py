@@ -100,3 +100,34 @@ def test_sqlite3_bags_play_too(ros_graph, tmp_path):
     result = ros_graph.run('bag_play', str(path), '--max-speed')
     assert result.returncode == 0, result.stderr
     assert '/words: 5' in result.stdout
+
+
+@pytest.mark.timeout(120)
+def test_a_subscriber_stalled_for_two_seconds_loses_nothing(ros_graph, tmp_path):
+    # 8 kB at 100 Hz: a 2 s stall outgrows the transport's buffers, and with the recorded depth
+    # of 10 the writer had nothing left to send again (``--history 0``: 19 of these 500 lost,
+    # and 172 of figure8's 3902 mocap frames in a 2.5 s stall; docs/robustness.md)
+    import signal
+    import time
+
+    src = tmp_path / 'src'
+    with BagWriter(src) as bag:
+        bag.add_topic('/numbers', 'std_msgs/msg/Float64MultiArray')
+        for i in range(500):  # 5 s at 100 Hz
+            bag.write('/numbers', T0 + i * 10_000_000,
+                      Float64MultiArray(data=[float(i)] + [0.5] * 1023))
+    out = tmp_path / 'out'
+    ros_graph.start('rec', 'bag_record', '-o', str(out), '--topics', '/numbers')
+    ros_graph.wait_log('rec', 'recording to', timeout=20)
+    ros_graph.start('play', 'bag_play', str(src), '--wait-for-subscribers', '/numbers')
+    ros_graph.wait_log('rec', 'subscribed to /numbers', timeout=20)
+    time.sleep(1.0)
+    ros_graph.signal('rec', signal.SIGSTOP)
+    time.sleep(2.0)
+    ros_graph.signal('rec', signal.SIGCONT)
+    assert ros_graph.wait_exit('play', timeout=60) == 0
+    time.sleep(1.0)
+    ros_graph.stop('rec')
+    with open_bag(out) as bag:
+        values = [int(m.data[0]) for _, _, m in bag.messages()]
+    assert values == list(range(500)), f'recorded {len(values)} of 500'

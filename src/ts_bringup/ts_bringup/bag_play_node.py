@@ -3,20 +3,26 @@
 Stored CDR bytes are published as they are (no re-encoding), each topic with its recorded type
 and QoS. ``--rate 1.0`` keeps the recorded timing; ``--max-speed`` publishes as fast as the
 subscribers acknowledge (reliable topics wait for all acknowledgements every ``--ack-window``
-messages, so a subscriber whose queue is at least that deep loses nothing).
+messages, so a subscriber whose queue is at least that deep loses nothing). A reliable, volatile
+topic keeps ``--history`` seconds of its messages for retransmission: the recorded depth (10 for
+most publishers) covers 0.1 s of 100 Hz mocap, and a subscriber stalled longer on a loaded
+machine lost the frames that overflowed the transport's buffers for good.
 """
 
 from __future__ import annotations
 
 import itertools
+import math
 import os
 import sys
 import threading
 import time
 from collections import Counter
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from queue import Empty, Queue
+
+from ts_rosbag.qos import QosSpec
 
 from .cli_args import OneLineArgumentParser, parse_remaps, strip_ros_args
 
@@ -32,6 +38,7 @@ class PlayOptions:
     clock_hz: float | None
     max_speed: bool
     ack_window: int
+    history_s: float
     wait_for_subscribers: dict[str, int]
     wait_timeout: float
     delay: float
@@ -56,6 +63,10 @@ def parse_args(argv: list[str]) -> PlayOptions:
                         help='ignore timing: publish as fast as subscribers acknowledge')
     parser.add_argument('--ack-window', type=int, default=20, metavar='N',
                         help='with --max-speed: wait for acknowledgements every N messages')
+    parser.add_argument('--history', type=float, default=5.0, metavar='S',
+                        help='reliable, volatile topics keep S seconds of messages (at the '
+                             'replay rate, at least the recorded depth) for subscribers that '
+                             'stall (default 5)')
     parser.add_argument('--wait-for-subscribers', nargs='+', default=[], metavar='TOPIC[:N]',
                         help='before playing, wait until TOPIC has N (default 1) subscribers')
     parser.add_argument('--wait-timeout', type=float, default=30.0, metavar='S',
@@ -71,6 +82,8 @@ def parse_args(argv: list[str]) -> PlayOptions:
         parser.error(f'--start-offset must be >= 0, got {args.start_offset}')
     if args.ack_window < 1:
         parser.error(f'--ack-window must be >= 1, got {args.ack_window}')
+    if not args.history >= 0:
+        parser.error(f'--history must be >= 0 seconds, got {args.history}')
     waits: dict[str, int] = {}
     for item in args.wait_for_subscribers:
         topic, _, count = item.partition(':')
@@ -81,9 +94,26 @@ def parse_args(argv: list[str]) -> PlayOptions:
     return PlayOptions(
         bag=args.bag, rate=args.rate, start_offset=args.start_offset, topics=args.topics,
         remap=parse_remaps(args.remap, 'bag_play'), loop=args.loop, clock_hz=args.clock,
-        max_speed=args.max_speed, ack_window=args.ack_window, wait_for_subscribers=waits,
+        max_speed=args.max_speed, ack_window=args.ack_window, history_s=args.history,
+        wait_for_subscribers=waits,
         wait_timeout=args.wait_timeout, delay=args.delay,
         realtime=not args.no_realtime and not args.max_speed)
+
+
+def retransmit_depth(spec: QosSpec, count: int, duration_s: float,
+                     options: PlayOptions) -> QosSpec:
+    """The publisher QoS of a recorded topic: a reliable, volatile one keeps ``history_s`` of
+    wall time of its messages (``count`` over ``duration_s`` at the replay rate), at least its
+    recorded depth; at max speed two ack windows (no more are ever unacknowledged).
+    Transient-local topics keep the recorded depth: it is what a late joiner gets."""
+    if spec.reliability != 'reliable' or spec.history == 'keep_all':
+        return spec
+    depth = spec.depth
+    if options.max_speed:
+        depth = max(depth, options.ack_window * 2)
+    elif spec.durability == 'volatile' and count > 1 and duration_s > 0:
+        depth = max(depth, math.ceil(count / duration_s * options.rate * options.history_s))
+    return replace(spec, depth=depth)
 
 
 def _sleep_until(deadline: float) -> None:
@@ -137,10 +167,8 @@ def play(options: PlayOptions, ros_args: list[str] | None = None) -> int:
     for topic in playable:
         info = bag.topics[topic]
         cls = message_class(info.msgtype)
-        spec = info.qos or qos_spec('reliable')
-        if options.max_speed and spec.reliability == 'reliable':
-            spec = type(spec)(spec.reliability, spec.durability, spec.history,
-                              max(spec.depth, options.ack_window * 2))
+        spec = retransmit_depth(info.qos or qos_spec('reliable'), info.count,
+                                bag.duration_s, options)
         pub = node.create_publisher(cls, options.remap.get(topic, topic), spec.to_rclpy())
         publishers[topic] = pub
         if spec.reliability == 'reliable':

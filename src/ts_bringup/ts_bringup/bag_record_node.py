@@ -1,9 +1,12 @@
 """``bag_record``: record topics as raw CDR into a rosbag2 MCAP folder, like ``ros2 bag record``.
 
 Topics are discovered while recording; each is subscribed with the QoS its publishers offer
-(best effort if any publisher is, transient local if all are). SIGINT and SIGTERM finish the
-bag; after SIGKILL the data up to the last flush (at most ``--flush-interval`` seconds old) is on
-disk and ``bag_reindex OUT`` completes the folder. An existing OUT is never overwritten.
+(best effort if any publisher is, transient local if all are) and a queue of ``--queue-depth``
+messages, so a recorder stalled for seconds by a loaded machine takes its backlog late instead of
+losing it (the publisher must keep as many for retransmission: ``bag_play --history``). SIGINT
+and SIGTERM finish the bag; after SIGKILL the data up to the last flush (at most
+``--flush-interval`` seconds old) is on disk and ``bag_reindex OUT`` completes the folder. An
+existing OUT is never overwritten.
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ class RecordOptions:
     max_duration: float | None
     discovery_interval: float
     log_time: str
+    queue_depth: int = 1000
 
 
 def parse_args(argv: list[str]) -> RecordOptions:
@@ -52,7 +56,12 @@ def parse_args(argv: list[str]) -> RecordOptions:
     parser.add_argument('--log-time', choices=['publish', 'receive'], default='publish',
                         help='log time of a message: when it was published (DDS source '
                              'timestamp, default) or when it was received')
+    parser.add_argument('--queue-depth', type=int, default=1000, metavar='N',
+                        help='subscription queue depth per topic (at least what the publishers '
+                             'offer; default 1000, 10 s of 100 Hz)')
     args = parser.parse_args(strip_ros_args(argv))
+    if args.queue_depth < 1:
+        parser.error(f'--queue-depth must be >= 1, got {args.queue_depth}')
     topics = [*args.topics_positional, *args.topics]
     if not topics and not args.all:
         parser.error('give --topics T ... or --all')
@@ -68,7 +77,7 @@ def parse_args(argv: list[str]) -> RecordOptions:
             parser.error(f'--exclude is not a valid regular expression: {err}')
     return RecordOptions(args.output, topics, args.all, args.exclude, args.compression,
                          args.flush_interval, args.max_duration, args.discovery_interval,
-                         args.log_time)
+                         args.log_time, args.queue_depth)
 
 
 def _writer_callback(writer: object, topic: str, log_time: str) -> object:
@@ -117,7 +126,7 @@ def record(options: RecordOptions, ros_args: list[str]) -> int:
             else 'reliable',
             durability='transient_local' if specs and all(
                 s.durability == 'transient_local' for s in specs) else 'volatile',
-            depth=max([100, *(s.depth for s in specs)]),
+            depth=max([options.queue_depth, *(s.depth for s in specs)]),
         )
 
         try:

@@ -10,4 +10,5 @@ pool:
     reorder_window_s: 30.0
     state_dir: ''
     history_depth: 12000
+    history_wait_s: 10.0
     object_topics: ['/tracker/objects', '/human_model/hands']

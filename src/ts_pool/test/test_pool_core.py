@@ -382,3 +382,19 @@ def test_an_expected_history_source_holds_a_demonstration_back_until_it_delivers
         # are then late
         assert segments == []
         assert cutter.late >= 100
+
+
+def test_a_history_reader_is_behind_until_it_has_delivered_what_the_live_one_has() -> None:
+    cutter: BoundaryCutter[int] = BoundaryCutter()
+    assert cutter.behind('history', 'live')  # nothing delivered yet
+    cutter.add(5.0, 50, 'live')
+    assert cutter.behind('history', 'live')
+    cutter.add(0.0, 0, 'history')
+    assert cutter.behind('history', 'live')  # served from the oldest on
+    cutter.add(5.0, 50, 'history')
+    assert not cutter.behind('history', 'live')
+    cutter.add(5.1, 51, 'history')
+    assert not cutter.behind('history', 'live')
+    seg = Segmenter()
+    seg.expect('history')
+    assert seg.behind('history', '/tracker/objects')

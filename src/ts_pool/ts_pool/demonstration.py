@@ -144,6 +144,14 @@ class BoundaryCutter(Generic[T]):
         their end, as for a source that has delivered already."""
         self._newest.setdefault(source, -math.inf)
 
+    def behind(self, source: str, reference: str) -> bool:
+        """Whether ``source`` (a topic's transient-local history reader) is still catching up
+        with ``reference`` (the same topic's live reader): it has delivered nothing yet, or
+        nothing as new as ``reference``'s newest item. A history served to a late joiner comes
+        seconds after the live samples, in bursts, on a loaded machine."""
+        newest = self._newest.get(source, -math.inf)
+        return newest == -math.inf or newest < self._newest.get(reference, -math.inf)
+
     def skip(self, indices: set[int]) -> None:
         """Never hand out these demonstrations (a restarted pool has them from its restart
         state; a publisher's history may deliver their frames again)."""
@@ -304,10 +312,13 @@ class Segmenter:
         return self._cutter.late
 
     def expect(self, source: str) -> None:
-        """A source that will deliver but may not have yet (a transient-local history reader
-        not yet served): demonstrations are not complete before it delivered an item at or after
-        their end, as for a source that has delivered already."""
-        self._newest.setdefault(source, -math.inf)
+        """A source that will deliver but may not have yet (see :meth:`BoundaryCutter.expect`).
+        """
+        self._cutter.expect(source)
+
+    def behind(self, source: str, reference: str) -> bool:
+        """See :meth:`BoundaryCutter.behind`."""
+        return self._cutter.behind(source, reference)
 
     def skip(self, indices: set[int]) -> None:
         """Never hand out these demonstrations again (reloaded from the restart state)."""

@@ -71,6 +71,11 @@ class PoolNode(Node):
             'close a demonstration this long (wall time) after its end boundary, or after the '
             'latest of its frames that came after the boundary, even if an object topic has not '
             'passed the end yet (s)'))
+        self._history_wait = float(param(
+            'history_wait_s', 10.0,
+            'while an object topic\'s history reader is behind its live reader (a restarted '
+            'pool being served), wait this long (wall time) from its last frame, or from the '
+            'start if it sent none, before closing a demonstration without it (s)'))
         reorder = float(param(
             'reorder_window_s', REORDER_WINDOW_S,
             'frames between demonstrations kept this long (stamp time) for a late boundary, '
@@ -85,6 +90,8 @@ class PoolNode(Node):
         self._late_reported = 0
         self._demos: list[RawDemonstration] = []
         self._last_observation = self.get_clock().now()
+        self._started = self._last_observation
+        self._arrivals: dict[str, rclpy.time.Time] = {}  # source -> its latest frame's arrival
         self._pub_demos = self.create_publisher(
             JointTrajectory, '/task_space_pool/demonstrations', latched(100))
         self._pub_desc = self.create_publisher(String, '/task_space_pool/description', latched(1))
@@ -119,6 +126,7 @@ class PoolNode(Node):
         if self._finalize_after > 0:
             timer = min(timer, self._finalize_after / 2)
         self.create_timer(timer, self._on_timer)
+        self._topics = list(dict.fromkeys(topics))
         self._state: RestartState | None = None
         try:
             self._state = RestartState(state_dir) if state_dir else None
@@ -145,6 +153,7 @@ class PoolNode(Node):
                                       throttle_duration_sec=5.0)
             return
         self._last_observation = self.get_clock().now()
+        self._arrivals[topic] = self._last_observation
         pending_end = self._segmenter.pending_end
         if pending_end is not None and stamp < pending_end and self._ended_at is not None:
             # a producer behind the bag (slower than real time) is still delivering the ended
@@ -193,7 +202,8 @@ class PoolNode(Node):
         if self._segmenter.pending_ends:
             if self._ended_at is None:
                 self._ended_at = now
-            elif (now - self._ended_at).nanoseconds * 1e-9 >= self._grace:
+            elif ((now - self._ended_at).nanoseconds * 1e-9 >= self._grace
+                  and not self._history_pending(now)):
                 self._add(self._segmenter.close_ended())
         if self._segmenter.pending_ends == 0:
             self._ended_at = None
@@ -205,6 +215,17 @@ class PoolNode(Node):
             self.get_logger().info(f'demonstration {index}: no observation for {idle:.1f} s, '
                                    'closing it')
             self._add(self._segmenter.finish())
+
+    def _history_pending(self, now: rclpy.time.Time) -> bool:
+        """Whether a topic with live frames still has its history being served (see the
+        selector's ``history_wait_s``): a restarted pool waits for the frames it missed."""
+        for topic in self._topics:
+            history = f'{topic} (history)'
+            if topic in self._arrivals and self._segmenter.behind(history, topic):
+                served = self._arrivals.get(history, self._started)
+                if (now - served).nanoseconds * 1e-9 < self._history_wait:
+                    return True
+        return False
 
     def _add(self, demos: list[RawDemonstration]) -> None:
         if not demos:

@@ -15,3 +15,4 @@ selector:
     attention_weight: 0.5
     boundary_grace_s: 1.0
     history_depth: 12000
+    history_wait_s: 10.0

@@ -121,6 +121,12 @@ class SelectorNode(Node):
         # below counts from its last arrival
         self._costs.expect('costs (history)')
         self._history_arrival: rclpy.time.Time | None = None
+        self._history_wait = float(param(
+            'history_wait_s', 10.0,
+            'while the history reader is behind the live one (a restarted selector being '
+            'served), wait this long (wall time) from its last sample, or from the start if it '
+            'sent none, before handing out a demonstration without it (s)'))
+        self._started = self.get_clock().now()
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
         subscribe_boundaries(self, self._on_boundary)
         self.create_timer(0.25, self._on_timer)
@@ -160,9 +166,16 @@ class SelectorNode(Node):
         quiet_since = self._costs_ended_at
         if self._history_arrival is not None and self._history_arrival > quiet_since:
             quiet_since = self._history_arrival  # the history is still being delivered
-        if (now - quiet_since).nanoseconds * 1e-9 >= self._grace:
-            self._costs_ended_at = None
-            self._add_traces(self._costs.ready(force=True))
+        if (now - quiet_since).nanoseconds * 1e-9 < self._grace:
+            return
+        if self._costs.behind('costs (history)', 'costs'):
+            # a history served in bursts pauses for seconds on a loaded machine (a clean-clone
+            # CI run lost demonstration 0's whole trace after the 1 s grace)
+            served = self._history_arrival or self._started
+            if (now - served).nanoseconds * 1e-9 < self._history_wait:
+                return
+        self._costs_ended_at = None
+        self._add_traces(self._costs.ready(force=True))
 
     def _add_traces(self, segments: list) -> None:
         from ts_human_model.conversions import costs_to_trace
