@@ -12,3 +12,4 @@ human_model:
     ik_damping: 0.01
     min_markers: 4
     history_depth: 12000
+    marker_queue_depth: 6000

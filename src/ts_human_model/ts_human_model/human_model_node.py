@@ -38,6 +38,7 @@ from ts_pool.boundary_subscription import (
     source_ns,
     subscribe_boundaries,
 )
+from ts_pool.subscription_queue import take_queued
 from ts_tracker.conversions import observations_to_markers
 
 from .conversions import costs_to_diagnostics, joint_state, markers_to_frame
@@ -65,6 +66,9 @@ _PARAMETERS = {
                              'late joiners (transient local): a pool or selector restarted '
                              'inside a demonstration gets what it missed (12000: 2 min of '
                              'frames at 100 Hz)'),
+    'marker_queue_depth': (6000, '/mocap/markers frames queued while the node runs behind the '
+                                 'stream (6000: 60 s at 100 Hz); a loaded machine ran it at '
+                                 '2/3 of real time and a 10 s queue lost frames'),
 }
 
 
@@ -103,13 +107,15 @@ class HumanModelNode(Node):
         self._starts: list[tuple[float, int]] = []  # stamped boundaries not reached yet
         self._stamped = False
         self._last_t = -math.inf
-        # a deep queue (10 s at 100 Hz): a busy machine delays frames instead of dropping them
+        # a deep queue: a busy machine delays frames instead of dropping them
         self._markers = self.create_subscription(
             MarkerArray, '/mocap/markers', self.on_markers,
-            QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
+            QoSProfile(depth=max(1, int(p['marker_queue_depth'])),
+                       reliability=ReliabilityPolicy.RELIABLE))
         self._hand_data = self.pipeline.model.model.createData()
         self._index: int | None = None
         self.frames = 0
+        self._segment_start = 0
         self.get_logger().info(
             f'human_model ready: {len(model.joint_names)} joints, marker map '
             f'{self.pipeline.marker_map.name} ({len(self.pipeline.marker_map.markers)} markers)')
@@ -118,18 +124,14 @@ class HumanModelNode(Node):
         """Process the marker frames already received that were sent before ``before_ns`` (the
         index change's source time stamp; None: all): a busy node lags behind its queue, and
         those frames belong to the previous segment. Returns the later ones, unprocessed."""
-        sub, later = self._markers, []
-        while True:
-            with sub.handle:
-                taken = sub.handle.take_message(sub.msg_type, sub.raw)
-            if taken is None:
-                return later
-            msg, info = taken
+        later = []
+        for msg, info in take_queued(self._markers):
             sent = source_ns(info)
             if before_ns is not None and sent is not None and sent >= before_ns:
                 later.append(msg)
             else:
                 self.on_markers(msg)
+        return later
 
     def _on_boundary(self, stamp: float, index: int) -> None:
         self._stamped = True
@@ -139,13 +141,8 @@ class HumanModelNode(Node):
     def _take_boundaries(self) -> None:
         """Boundaries already received but not yet taken by the executor: a bag or sim sends
         a boundary before the marker frame of the same instant, on another topic."""
-        sub = self._boundary_sub
-        while True:
-            with sub.handle:
-                taken = sub.handle.take_message(sub.msg_type, sub.raw)
-            if taken is None:
-                return
-            on_boundary_message(self, taken[0], self._on_boundary)
+        for msg, _info in take_queued(self._boundary_sub):
+            on_boundary_message(self, msg, self._on_boundary)
 
     def _on_index_message(self, msg: Int32, info: object) -> None:
         self._take_boundaries()
@@ -157,9 +154,15 @@ class HumanModelNode(Node):
             self.on_markers(frame)
 
     def on_index(self, msg: Int32) -> None:
+        # the frame count of the segment that ends tells a frame lost before this node (bag
+        # replay, DDS) from one lost after it
+        ended = '' if self._index is None else (
+            f' (index {self._index}: {self.frames - self._segment_start} frames)')
+        self._segment_start = self.frames
         self._index = int(msg.data)
         self.pipeline.reset()
-        self.get_logger().info(f'demonstration index {msg.data}: speed filter and warm start reset')
+        self.get_logger().info(
+            f'demonstration index {msg.data}: speed filter and warm start reset{ended}')
 
     def on_markers(self, msg: MarkerArray) -> None:
         try:
@@ -208,6 +211,9 @@ def main(args: list[str] | None = None) -> None:
         raise SystemExit(2) from None
     finally:
         if node is not None:
+            sys.stderr.write(f'human_model: {node.frames} marker frames processed, '
+                             f'{node.frames - node._segment_start} since the last index change '
+                             f'(index {node._index})\n')
             node.destroy_node()
         rclpy.try_shutdown()
 

@@ -22,6 +22,7 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.subscription import Subscription
 from std_msgs.msg import Int32, String
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
@@ -33,6 +34,7 @@ from .errors import PoolError
 from .pool import PoolConfig, build_pool
 from .resampling import ResampleConfig
 from .restart_state import RestartState, RestartStateError
+from .subscription_queue import take_queued
 
 
 def latched(depth: int) -> QoSProfile:
@@ -103,18 +105,19 @@ class PoolNode(Node):
             'history_depth', 12000,
             'depth of the transient-local readers of the object topics (what a restarted pool '
             'can recover from a publisher\'s history; the human model keeps 12000 frames)')))
+        self._object_subs: list[tuple[Subscription, str]] = []
         for topic in dict.fromkeys(topics):  # deep: frames keep coming while the pool is built
-            self.create_subscription(MarkerArray, topic,
-                                     lambda msg, topic=topic: self._on_objects(msg, topic),
-                                     RELIABLE_1000)
+            self._object_subs.append((self.create_subscription(
+                MarkerArray, topic, lambda msg, topic=topic: self._on_objects(msg, topic),
+                RELIABLE_1000), topic))
             # a second, transient-local reader gets a publisher's history (the frames of the
             # open demonstration a restarted pool missed); it matches only publishers that keep
             # one, and a frame that comes on both is merged by its stamp. Demonstrations that
             # had ended before the start are not taken from it (``historical_boundary``).
-            self.create_subscription(
+            self._object_subs.append((self.create_subscription(
                 MarkerArray, topic,
                 lambda msg, topic=topic: self._on_objects(msg, f'{topic} (history)'),
-                latched(history_depth))
+                latched(history_depth)), f'{topic} (history)'))
         self.create_subscription(String, '/attention/salient_object', self._on_salient,
                                  latched(10))
         self.create_subscription(Int32, '/demonstration/index', self._on_index, latched(1))
@@ -202,9 +205,14 @@ class PoolNode(Node):
         if self._segmenter.pending_ends:
             if self._ended_at is None:
                 self._ended_at = now
-            elif ((now - self._ended_at).nanoseconds * 1e-9 >= self._grace
-                  and not self._history_pending(now)):
-                self._add(self._segmenter.close_ended())
+            elif (now - self._ended_at).nanoseconds * 1e-9 >= self._grace:
+                for sub, source in self._object_subs:
+                    for msg, _info in take_queued(sub):
+                        self._on_objects(msg, source)
+                if (self._segmenter.pending_ends and self._ended_at is not None
+                        and (now - self._ended_at).nanoseconds * 1e-9 >= self._grace
+                        and not self._history_pending(now)):
+                    self._add(self._segmenter.close_ended())
         if self._segmenter.pending_ends == 0:
             self._ended_at = None
         if self._finalize_after <= 0 or self._segmenter.current_length == 0:

@@ -33,6 +33,7 @@ from ts_pool.boundary_subscription import subscribe_boundaries
 from ts_pool.conversions import messages_to_pool, parse_description, trajectory_index
 from ts_pool.demonstration import BoundaryCutter
 from ts_pool.errors import PoolError
+from ts_pool.subscription_queue import take_queued
 
 from .conversions import result_to_blending, result_to_scores, result_to_selection
 from .criteria import AttentionCriterion, VarianceConfig, VarianceCriterion
@@ -104,18 +105,19 @@ class SelectorNode(Node):
         self.create_subscription(String, '/task_space_pool/description', self._on_description,
                                  latched(1))
         # deep (10 s at 100 Hz): costs keep arriving while a selection runs
-        self.create_subscription(DiagnosticArray, '/human_model/costs',
-                                 lambda msg: self._on_costs(msg, 'costs'),
-                                 QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
+        self._cost_subs = [(self.create_subscription(
+            DiagnosticArray, '/human_model/costs', lambda msg: self._on_costs(msg, 'costs'),
+            QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)), 'costs')]
         # the human model keeps a history (transient local): a restarted selector gets the
         # samples it missed; a sample that comes on both readers is used once
         history_depth = int(param('history_depth', 12000,
                                   'depth of the transient-local reader of /human_model/costs '
                                   '(what a restarted selector can recover; the human model '
                                   'keeps as many)'))
-        self.create_subscription(DiagnosticArray, '/human_model/costs',
-                                 lambda msg: self._on_costs(msg, 'costs (history)'),
-                                 latched(max(1, history_depth)))
+        self._cost_subs.append((self.create_subscription(
+            DiagnosticArray, '/human_model/costs',
+            lambda msg: self._on_costs(msg, 'costs (history)'),
+            latched(max(1, history_depth))), 'costs (history)'))
         # a restarted selector's history reader may be served seconds after the live one
         # (12000 samples on a loaded machine): a demonstration waits for it, and the grace
         # below counts from its last arrival
@@ -144,6 +146,10 @@ class SelectorNode(Node):
             return
         if source == 'costs (history)':
             self._history_arrival = self.get_clock().now()
+        pending_end = self._costs.pending_end
+        if self._costs_ended_at is not None and pending_end is not None and t < pending_end:
+            # a human model behind the bag is still sending the ended demonstration's costs
+            self._costs_ended_at = self.get_clock().now()
         self._costs.add(t, costs, source)
         self._add_traces(self._costs.ready())
 
@@ -163,10 +169,12 @@ class SelectorNode(Node):
         if self._costs_ended_at is None:
             self._costs_ended_at = now
             return
-        quiet_since = self._costs_ended_at
-        if self._history_arrival is not None and self._history_arrival > quiet_since:
-            quiet_since = self._history_arrival  # the history is still being delivered
-        if (now - quiet_since).nanoseconds * 1e-9 < self._grace:
+        if not self._quiet(now):
+            return
+        for sub, source in self._cost_subs:  # a stalled node runs its timer first
+            for msg, _info in take_queued(sub):
+                self._on_costs(msg, source)
+        if not self._costs.pending_ends or not self._quiet(now):
             return
         if self._costs.behind('costs (history)', 'costs'):
             # a history served in bursts pauses for seconds on a loaded machine (a clean-clone
@@ -176,6 +184,16 @@ class SelectorNode(Node):
                 return
         self._costs_ended_at = None
         self._add_traces(self._costs.ready(force=True))
+
+    def _quiet(self, now: rclpy.time.Time) -> bool:
+        """No cost sample of the ended demonstration, and none from the history, has come for
+        ``boundary_grace_s``."""
+        if self._costs_ended_at is None:
+            return False
+        quiet_since = self._costs_ended_at
+        if self._history_arrival is not None and self._history_arrival > quiet_since:
+            quiet_since = self._history_arrival  # the history is still being delivered
+        return (now - quiet_since).nanoseconds * 1e-9 >= self._grace
 
     def _add_traces(self, segments: list) -> None:
         from ts_human_model.conversions import costs_to_trace
