@@ -8,10 +8,19 @@ real tennis serves (OptiTrack, 50 Hz, 27 of its 39 markers in the map). Times th
 first (cold) frame, and the parts separately; prints median and 90th percentile of the thread's
 CPU time (``time.thread_time``: what one core spends, not inflated when other processes share
 the machine) and of the wall-clock time.
+
+    .venv/bin/python bench/bench_human_model.py --node [BAG]
+
+The node's whole path per ``/mocap/markers`` message (default ``bags/figure8``): an in-process
+``HumanModelNode`` (publishers matched by nobody) takes every frame through ``on_markers``
+(message to arrays, the pipeline, joint states, costs and hands back to messages, three
+publishes); the pipeline alone on the same frames in the same run gives the node's overhead as a
+ratio. A node that needs more than a core's 1 / rate per frame falls behind a live stream.
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import time
 from pathlib import Path
@@ -49,7 +58,62 @@ def _time_frames(pipeline: HumanModelPipeline, times, labels, positions) -> dict
     return out
 
 
+def _node_path(bag: Path) -> int:
+    import rclpy
+
+    from ts_human_model.conversions import markers_to_frame
+    from ts_human_model.human_model_node import HumanModelNode
+    from ts_rosbag import BagError, open_bag
+
+    try:
+        with open_bag(bag) as reader:
+            frames = [msg for _, _, msg in reader.messages(topics=['/mocap/markers'])]
+    except BagError as err:
+        print(f'bench_human_model: {err}')
+        return 2
+    if len(frames) < 2:
+        print(f'bench_human_model: {bag} has fewer than 2 /mocap/markers messages')
+        return 2
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    os.environ.setdefault('ROS_DOMAIN_ID', str(150 + os.getpid() % 50))
+    rclpy.init()
+    try:
+        node = HumanModelNode()
+        node.on_markers(frames[0])  # cold start, not timed
+        node_cpu = []
+        for msg in frames[1:]:
+            c0 = time.thread_time()
+            node.on_markers(msg)
+            node_cpu.append(time.thread_time() - c0)
+        node.pipeline.reset()
+        pipeline_cpu = []
+        for msg in frames:
+            t, labels, positions = markers_to_frame(msg)
+            c0 = time.thread_time()
+            node.pipeline.process(t, labels, positions)
+            pipeline_cpu.append(time.thread_time() - c0)
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+    node_ms, pipe_ms = np.median(node_cpu) * 1e3, np.median(pipeline_cpu[1:]) * 1e3
+    print(f'{bag}: {len(frames)} /mocap/markers frames, load average {os.getloadavg()[0]:.1f}')
+    print(f'  node on_markers CPU median {node_ms:6.3f} ms   p90 '
+          f'{np.percentile(node_cpu, 90) * 1e3:6.3f} ms')
+    print(f'  pipeline alone  CPU median {pipe_ms:6.3f} ms   p90 '
+          f'{np.percentile(pipeline_cpu[1:], 90) * 1e3:6.3f} ms')
+    print(f'  node / pipeline {node_ms / pipe_ms:.2f}; at 100 Hz the node needs '
+          f'{node_ms / 10.0:.0%} of a core')
+    return 0
+
+
 def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--node', nargs='?', type=Path, const=Path(__file__).resolve().parents[1]
+                        / 'bags' / 'figure8', default=None, metavar='BAG',
+                        help='time the node path on a bag of /mocap/markers (default figure8)')
+    args = parser.parse_args()
+    if args.node is not None:
+        return _node_path(args.node)
     affinity = sorted(os.sched_getaffinity(0)) if hasattr(os, 'sched_getaffinity') else '?'
     print(f'CPUs available to this process: {affinity}; '
           f'OPENBLAS_NUM_THREADS={os.environ.get("OPENBLAS_NUM_THREADS", "unset")}; '
