@@ -170,7 +170,8 @@ class BottleEnds:
 
     def __init__(self, model: BottleModel, rig: StereoRig, bulge_px: float = 0.7,
                  elevation_std_deg: float = 20.0, cap_face: bool = True,
-                 cap_noise: tuple[float, float] = (3.0, 0.15)) -> None:
+                 cap_noise: tuple[float, float] = (3.0, 0.15),
+                 cap_min_contrast: float = 0.0) -> None:
         self.model = model
         self.rig = rig
         self.bulge_px = bulge_px
@@ -182,6 +183,8 @@ class BottleEnds:
         # dY of the last face seen clearly: where no view sees a dark face, the candidates that
         # would show one (at half that contrast or more) are unlikely
         self._seen_contrast: float | None = None
+        # before any: the least contrast of a face in view (0: none assumed)
+        self.cap_min_contrast = float(cap_min_contrast)
         self._bottom_radius = float(model.rings[0, 0])
         self._below_reference = model.reference_fraction * model.height
 
@@ -253,15 +256,20 @@ class BottleEnds:
     def _cap_cost(self, caps: list[tuple[float, float, float]], faces: list[Array]) -> Array:
         """The cap face's cost per candidate elevation: both views' a (:func:`cap_darkness`)
         against dY x the face width each view would see, dY (one face, the same luma in both
-        views) fitted per candidate between the deepest dip and the body's luma; zero when
-        neither view sees a face darker than the body (a face as light as it shows nothing)
-        unless one was seen before: then dY is between half that contrast and all of it."""
+        views) fitted per candidate between the deepest dip and the body's luma. When neither
+        view dips, dY is between half and all of the contrast of a face seen before, or, before
+        any, ``cap_min_contrast``: the candidates that would show a face are unlikely; without
+        either, zero (a face as light as the body shows nothing)."""
         a = np.array([cap[0] for cap in caps])
         deepest = max(cap[1] for cap in caps)
         if deepest >= _CAP_MIN_DEPTH:
             bounds = 0.9 * deepest, max(deepest, max(cap[2] for cap in caps))
         elif self._seen_contrast is not None:
             bounds = 0.5 * self._seen_contrast, self._seen_contrast
+        elif self.cap_min_contrast > 0.0:
+            # a scene lit from above: its bottom faces away from the light (seed 79's pour,
+            # tipped away from both cameras, took the mirrored elevation without this)
+            bounds = self.cap_min_contrast, self.cap_min_contrast
         else:
             return np.zeros_like(faces[0])
         g = np.stack(faces)  # (views, candidates)

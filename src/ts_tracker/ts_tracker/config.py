@@ -62,6 +62,10 @@ _DESCRIPTIONS = {
                                              'ellipses (deg); the bottle prior averages over it',
     'stereo.end_cap_face': 'with the end ellipses, also use the bottom cap face a view sees '
                            'darker than the body (which views face it, and how wide it is)',
+    'stereo.end_cap_min_contrast': 'before any cap face has been seen, a face in view is assumed '
+                                   'at least this many luma levels darker than the body, so '
+                                   'where no view shows one the candidates that would are '
+                                   'unlikely (0: no assumption; flat-lit objects)',
     'stereo.right_search_window': 'search the right view only where a blob can match a left one '
                                    '(rows, disparities; faster; false: the whole view)',
     'saliency.window_s': 'sliding window of the saliency variances (s)',

@@ -37,7 +37,9 @@ class StereoConfig:
     left view's (rows and disparities; faster, the same pairs). A bottle's axis within
     ``end_ellipse_max_deg`` of the epipolar plane gets its elevation from both views' bottom-end
     ellipses (:mod:`ts_tracker.bottle_ends`; 0: never), and with ``end_cap_face`` also from
-    the bottom's cap face where a view sees it darker than the body."""
+    the bottom's cap face where a view sees it darker than the body; before any face has been
+    seen, ``end_cap_min_contrast`` (luma levels, 0: no assumption) is the least a face in view
+    is assumed darker (a scene lit from above: its object files set it)."""
 
     epipolar_tolerance_px: float = 3.0
     epipolar_fraction: float = 0.25
@@ -51,10 +53,13 @@ class StereoConfig:
     end_ellipse_max_deg: float = 30.0
     end_ellipse_elevation_std_deg: float = 4.0
     end_cap_face: bool = True
+    end_cap_min_contrast: float = 0.0
 
     def __post_init__(self) -> None:
         if self.epipolar_tolerance_px <= 0.0 or not (0.0 < self.min_depth_m < self.max_depth_m):
             raise ConfigError('need epipolar_tolerance_px > 0 and 0 < min_depth_m < max_depth_m')
+        if not self.end_cap_min_contrast >= 0.0:
+            raise ConfigError(f'end_cap_min_contrast must be >= 0, got {self.end_cap_min_contrast}')
         if self.max_area_ratio < 1.0:
             raise ConfigError(f'max_area_ratio must be >= 1, got {self.max_area_ratio}')
         if not (self.axis_line_px > 0.0 and self.axis_end_px > 0.0):

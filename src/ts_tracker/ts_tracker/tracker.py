@@ -147,7 +147,8 @@ class StereoTracker:
                 self._priors[o.name] = BottlePrior(
                     model, rig, self.config.stereo.axis_elevation_std_deg)
                 self._bottle_ends[o.name] = BottleEnds(
-                    model, rig, cap_face=self.config.stereo.end_cap_face)
+                    model, rig, cap_face=self.config.stereo.end_cap_face,
+                    cap_min_contrast=self.config.stereo.end_cap_min_contrast)
             elif o.shape != 'none':
                 self._priors[o.name] = ShapePrior(ShapeModel(o.shape, tuple(o.size_m)), rig)
         self._last_axis: dict[str, Array] = {}
