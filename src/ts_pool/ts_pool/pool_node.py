@@ -105,8 +105,9 @@ class PoolNode(Node):
             'history_depth', 12000,
             'depth of the transient-local readers of the object topics (what a restarted pool '
             'can recover from a publisher\'s history; the human model keeps 12000 frames)')))
+        self._topics = list(dict.fromkeys(topics))
         self._object_subs: list[tuple[Subscription, str]] = []
-        for topic in dict.fromkeys(topics):  # deep: frames keep coming while the pool is built
+        for topic in self._topics:  # deep: frames keep coming while the pool is built
             self._object_subs.append((self.create_subscription(
                 MarkerArray, topic, lambda msg, topic=topic: self._on_objects(msg, topic),
                 RELIABLE_1000), topic))
@@ -129,7 +130,6 @@ class PoolNode(Node):
         if self._finalize_after > 0:
             timer = min(timer, self._finalize_after / 2)
         self.create_timer(timer, self._on_timer)
-        self._topics = list(dict.fromkeys(topics))
         self._state: RestartState | None = None
         try:
             self._state = RestartState(state_dir) if state_dir else None
@@ -209,7 +209,8 @@ class PoolNode(Node):
                 for sub, source in self._object_subs:
                     for msg, _info in take_queued(sub):
                         self._on_objects(msg, source)
-                if (self._segmenter.pending_ends and self._ended_at is not None
+                # a frame taken just now moved _ended_at past ``now``
+                if (self._segmenter.pending_ends
                         and (now - self._ended_at).nanoseconds * 1e-9 >= self._grace
                         and not self._history_pending(now)):
                     self._add(self._segmenter.close_ended())

@@ -154,3 +154,16 @@ def test_a_face_seen_dark_before_makes_candidates_that_would_show_it_unlikely() 
     assert cost[0] < 1.0 < cost[1] < cost[2]
     ends.reset()
     assert not ends._cap_cost(caps, faces).any()
+
+
+def test_a_least_contrast_makes_candidates_that_would_show_a_face_unlikely_before_any() -> None:
+    from ts_tracker.bottle_ends import BottleEnds
+    from ts_tracker.bottle_prior import BottleModel
+
+    faces = [np.array([0.0, 1.0, 2.0]), np.array([0.0, 0.0, 0.5])]
+    caps = [(0.5, 2.0, 120.0), (-0.3, 1.5, 118.0)]  # neither view dips
+    ends = BottleEnds(BottleModel(0.065, 0.2), StereoRig.default(), cap_min_contrast=10.0)
+    cost = ends._cap_cost(caps, faces)
+    assert cost[0] < 1.0 < cost[1] < cost[2]
+    flat = BottleEnds(BottleModel(0.065, 0.2), StereoRig.default())  # no assumption: flat light
+    assert not flat._cap_cost(caps, faces).any()
