@@ -5,7 +5,7 @@ tracker:
     segmentation: {downscale: 2, morphology_kernel: 3, roi_margin_px: 4, max_candidates: 3,
       edge_ramp: 0.0, hue_ramp: 0.0, border_margin_px: 1, fill_holes: true,
       linear_edges: false, matting_window_px: 3, chroma_weight: 0.1, shade_min: 0.4,
-      shade_max: 1.3, shade_residual: 0.03}
+      shade_max: 1.3, shade_residual: 0.03, matting_background_samples: true}
     stereo: {epipolar_tolerance_px: 3.0, epipolar_fraction: 0.25, min_depth_m: 0.25,
       max_depth_m: 4.0, max_area_ratio: 2.0, axis_line_px: 0.05, axis_end_px: 0.15,
       axis_elevation_std_deg: 8.0, right_search_window: true,

@@ -167,11 +167,15 @@ def test_a_dark_face_a_band_wide_counts_as_object() -> None:
     truth = lit + dark
     rows = slice(19, 30)  # away from the bar's long edges
     # the area right of x = 29 along each row: where the bar ends, 2.9 px of it
-    one_colour = linear_coverage(image, soft, shade_min=1.0, shade_max=1.0)[rows, 29:].sum(1)
-    shaded = linear_coverage(image, soft)[rows, 29:].sum(1)
+    one_colour = linear_coverage(image, soft, shade_min=1.0, shade_max=1.0,
+                                 background_samples=False)[rows, 29:].sum(1)
+    shaded = linear_coverage(image, soft, background_samples=False)[rows, 29:].sum(1)
     true_end = truth[rows, 29:].sum(1)
     assert np.abs(one_colour - true_end).max() > 0.5  # the dark face lost
     assert np.abs(shaded - true_end).max() < 0.2
+    # no background pixel explains the face better than the table does
+    sampled = linear_coverage(image, soft)[rows, 29:].sum(1)
+    assert np.abs(sampled - true_end).max() < 0.2
 
 
 def test_shading_leaves_a_lit_edge_alone() -> None:
@@ -186,3 +190,54 @@ def test_shading_leaves_a_lit_edge_alone() -> None:
     assert np.abs(shaded - plain)[~straddling].max() < 1e-6
     edge = (truth > 0.0) & (truth < 1.0) & straddling
     assert np.abs(shaded - truth)[edge].mean() <= np.abs(plain - truth)[edge].mean()
+
+
+def _bar_across_a_stroke(top: float, stroke: tuple[float, float], size: tuple[int, int] = (64, 80),
+                         samples: int = 8) -> tuple[np.ndarray, np.ndarray]:
+    """A green bar whose top edge at ``top`` crosses a dark grey vertical stroke (columns
+    ``stroke``) on a light grey wall, blurred 0.7 px; also the true (blurred) coverage."""
+    h, w = size
+    offsets = (np.arange(samples) + 0.5) / samples
+    yy, xx = np.mgrid[0:h, 0:w]
+    bar = np.zeros((h, w))
+    dark = np.zeros((h, w))
+    for oy in offsets:
+        for ox in offsets:
+            x, y = xx + ox, yy + oy
+            bar += (x >= 10.2) & (x <= 60.6) & (y >= top) & (y <= 40.7)
+            dark += (x >= stroke[0]) & (x <= stroke[1])
+    bar, dark = bar / samples ** 2, dark / samples ** 2
+    wall = dark[..., None] * 70.0 + (1.0 - dark[..., None]) * 190.0
+    image = cv2.GaussianBlur(bar[..., None] * GREEN_BGR + (1.0 - bar[..., None]) * wall,
+                             (0, 0), 0.7)
+    return np.clip(np.round(image), 0, 255).astype(np.uint8), cv2.GaussianBlur(bar, (0, 0), 0.7)
+
+
+@pytest.mark.parametrize('top', [20.0, 20.3, 20.6, 20.85])
+@pytest.mark.parametrize('stroke', [(30.0, 32.0), (30.4, 33.4)])
+def test_background_samples_see_a_stroke_behind_an_edge(top: float,
+                                                        stroke: tuple[float, float]) -> None:
+    # where the edge crosses the stroke its pixels mix the bar with dark grey, but the mean
+    # background of their window mixes the stroke with the light wall: darker than that mean,
+    # they look like more bar. The single background pixels up the stroke explain them.
+    image, truth = _bar_across_a_stroke(top, stroke)
+    soft = soft_membership(cv2.cvtColor(image, cv2.COLOR_BGR2HSV), GREEN_HSV, 15.0, 20.0)
+    on_stroke = slice(int(stroke[0]), int(np.ceil(stroke[1])))
+    top_edge = slice(12, 28)
+    mean = linear_coverage(image, soft, background_samples=False)
+    sampled = linear_coverage(image, soft)
+    # the top edge's position per column: the area above row 28 against the truth's
+    assert np.abs((mean - truth)[top_edge, on_stroke].sum(0)).max() > 0.8
+    assert np.abs((sampled - truth)[top_edge, on_stroke].sum(0)).max() < 0.4
+    # on the plain wall the same coverage
+    away = slice(14, 26)
+    assert np.abs(sampled - mean)[:, away].max() < 1e-6
+
+
+def test_background_samples_leave_an_edge_over_a_plain_wall() -> None:
+    # a uniform background: every sample is the mean's colour, so nothing changes
+    image, truth = _disc_over_two_backgrounds((31.3, 30.6), 14.2, (200, 200, 200), (200, 200, 200))
+    soft = soft_membership(cv2.cvtColor(image, cv2.COLOR_BGR2HSV), GREEN_HSV, 15.0, 20.0)
+    sampled = linear_coverage(image, soft)
+    assert np.abs(sampled - linear_coverage(image, soft, background_samples=False)).max() < 0.02
+    assert np.abs(sampled - truth).max() < 0.08

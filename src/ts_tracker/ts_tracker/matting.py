@@ -47,6 +47,16 @@ _MIN_CONTRAST2 = (30.0 / 255.0) ** 2
 # the shaded model replaces the line's alpha only if it leaves this fraction of its squared
 # residual or less
 _EXPLAINED = 0.25
+# an edge colour this far (Y, Cb, Cr alike, colours / 255) from the segment between the mean
+# background and the object colour is matted against single background pixels instead
+_SAMPLE_RESIDUAL = 0.03
+# ... where the background's luma varies by more than this standard deviation (8-bit levels)
+# within the window
+_SAMPLE_LUMA_STD = 6.0
+# where those are taken: 2 and 3 px from the edge pixel in 8 directions (dy, dx)
+_SAMPLE_OFFSETS = np.array([(r * dy, r * dx) for r in (2, 3)
+                            for dy, dx in ((-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1),
+                                           (1, -1), (1, 0), (1, 1))])
 # BGR -> Y, Cb, Cr (BT.601, JPEG's)
 _BGR_TO_YCC = np.array([[0.114, 0.587, 0.299],
                         [0.5, -0.331264, -0.168736],
@@ -56,7 +66,7 @@ _BGR_TO_YCC = np.array([[0.114, 0.587, 0.299],
 def linear_coverage(
     image_bgr: NDArray[np.uint8], weights: NDArray[np.float32], band_px: int = 2,
     window_px: int = 3, chroma_weight: float = 0.1, shade_min: float = 0.4,
-    shade_max: float = 1.3, shade_residual: float = 0.03,
+    shade_max: float = 1.3, shade_residual: float = 0.03, background_samples: bool = True,
 ) -> NDArray[np.float32]:
     """Coverage in [0, 1] of the object whose soft membership in ``image_bgr`` (same ROI) is
     ``weights``: 1 in the core (membership >= 0.5 eroded by ``band_px``), 0 outside the core
@@ -94,6 +104,29 @@ def linear_coverage(
     colour_minus_B = colour * np.float32(1.0 / 255.0) - B
     projection = (colour_minus_B * d_weighted).sum(0)
     alpha = projection / np.maximum((d * d_weighted).sum(0), 1e-12)
+    if background_samples:
+        # only where the background varies within the window can a single pixel of it
+        # explain an edge colour better than its mean: luma variance of the background pixels
+        luma = cv2.bitwise_and(cv2.cvtColor(image_bgr, cv2.COLOR_BGR2GRAY), outer * 255)
+        luma = luma.astype(np.float32)
+        sums = [np.take(cv2.boxFilter(x, cv2.CV_32F, size, normalize=False,
+                                      borderType=cv2.BORDER_CONSTANT), band)
+                for x in (luma, luma * luma)]
+        count = np.maximum(background_sums[3] * np.float32(1.0 / 255.0), np.float32(1.0))
+        varied = sums[1] / count - (sums[0] / count) ** 2 > _SAMPLE_LUMA_STD ** 2
+        sampled = _sampled_background(image_bgr, outer, band, window_px, colour, F, B,
+                                      varied)
+        if sampled is not None:
+            # those pixels matted again against their sampled background
+            changed, B_changed = sampled
+            B[:, changed] = B_changed
+            d[:, changed] = F[:, changed] - B_changed
+            d_weighted[:, changed] = _metric32(chroma_weight) @ d[:, changed]
+            colour_minus_B[:, changed] = (colour[:, changed] * np.float32(1.0 / 255.0)
+                                          - B_changed)
+            projection[changed] = (colour_minus_B[:, changed] * d_weighted[:, changed]).sum(0)
+            alpha[changed] = projection[changed] / np.maximum(
+                (d[:, changed] * d_weighted[:, changed]).sum(0), 1e-12)
     if shade_min < shade_max:
         # the line's squared residual |c - alpha d|^2 = c.c - alpha (c.d) in the metric
         residual2 = ((_metric32(chroma_weight) @ colour_minus_B) * colour_minus_B).sum(0)
@@ -146,6 +179,72 @@ def _shaded_alpha(alpha: NDArray[np.float32], off_line: NDArray[np.intp],
     out = alpha.copy()
     out[off_line] = np.where(take, np.maximum(alpha[off_line], shaded), alpha[off_line])
     return out
+
+
+def _sampled_background(
+    image_bgr: NDArray[np.uint8], background: NDArray[np.uint8], band: NDArray[np.intp],
+    window_px: int, colour: NDArray[np.float32], F: NDArray[np.float32],
+    B: NDArray[np.float32], varied: NDArray[np.bool_],
+) -> tuple[NDArray[np.intp], NDArray[np.float32]] | None:
+    """For the ``band`` pixels (flat ROI indices; colour (3, n), 8-bit; object and mean
+    background ``F``, ``B`` (3, n), colours / 255) whose background ``varied`` and whose colour
+    lies more than ``_SAMPLE_RESIDUAL`` from the segment B-F: the single ``background`` pixel 2
+    or 3 px away in one of 8 directions whose segment to F passes nearest the colour, where
+    nearer than the mean's. Distances in Y, Cb, Cr weighed alike: which background lies behind
+    an edge pixel is a question of hue as much as of luma. Returns (indices into ``band``, their
+    backgrounds (3, m)) or None."""
+    candidates = np.flatnonzero(varied)
+    if candidates.size == 0:
+        return None
+    root = _root_metric32(1.0)
+    c = root @ (colour[:, candidates] * np.float32(1.0 / 255.0))
+    f = root @ F[:, candidates]
+    residual = _line_residual2(c, f, root @ B[:, candidates])
+    off = np.flatnonzero(residual > _SAMPLE_RESIDUAL ** 2)
+    if off.size == 0:
+        return None
+    suspect = candidates[off]
+    c, f, residual = c[:, off], f[:, off], residual[off]
+    h, w = background.shape
+    ys, xs = np.divmod(band[suspect], w)
+    y = ys[None] + _SAMPLE_OFFSETS[:, :1]
+    x = xs[None] + _SAMPLE_OFFSETS[:, 1:]
+    inside = (y >= 0) & (y < h) & (x >= 0) & (x < w)
+    index = np.where(inside, y * w + x, 0)
+    valid = inside & (np.take(background.ravel(), index) > 0)
+    # candidate backgrounds (3, K, m) in the metric's root space: the ROI transformed once
+    planes = cv2.transform(image_bgr.astype(np.float32) * np.float32(1.0 / 255.0), root)
+    samples = np.stack([np.take(planes[..., i].ravel(), index) for i in range(3)])
+    sample_residual = _line_residual2(c[:, None], f[:, None], samples)
+    sample_residual[~valid] = np.inf
+    best = np.argmin(sample_residual, axis=0)
+    columns = np.arange(suspect.size)
+    better = np.flatnonzero(sample_residual[best, columns] < residual)
+    if better.size == 0:
+        return None
+    chosen = samples[:, best[better], better]
+    return suspect[better], (_inverse_root_metric32() @ chosen).astype(np.float32)
+
+
+def _line_residual2(c: NDArray[np.float32], f: NDArray[np.float32], b: NDArray[np.float32]
+                    ) -> NDArray[np.float32]:
+    """Squared distance of colour ``c`` from the segment b-f (alpha clipped to [0, 1]); channel
+    first arrays (3, ...) that broadcast."""
+    d0, d1, d2 = f[0] - b[0], f[1] - b[1], f[2] - b[2]
+    e0, e1, e2 = c[0] - b[0], c[1] - b[1], c[2] - b[2]
+    alpha = np.clip((e0 * d0 + e1 * d1 + e2 * d2)
+                    / np.maximum(d0 * d0 + d1 * d1 + d2 * d2, np.float32(1e-12)),
+                    np.float32(0.0), np.float32(1.0))
+    e0 -= alpha * d0
+    e1 -= alpha * d1
+    e2 -= alpha * d2
+    return e0 * e0 + e1 * e1 + e2 * e2
+
+
+@functools.lru_cache(maxsize=1)
+def _inverse_root_metric32() -> NDArray[np.float32]:
+    """Y, Cb, Cr -> BGR (the inverse of :func:`_root_metric32` at weight 1)."""
+    return np.linalg.inv(_BGR_TO_YCC).astype(np.float32)
 
 
 @functools.lru_cache(maxsize=8)

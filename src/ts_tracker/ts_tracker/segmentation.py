@@ -108,6 +108,7 @@ class SegmentationConfig:
     shade_min: float = 0.4
     shade_max: float = 1.3
     shade_residual: float = 0.03
+    matting_background_samples: bool = True
 
     def __post_init__(self) -> None:
         if self.downscale not in (1, 2, 4):
@@ -443,7 +444,9 @@ class ViewSegmenter:
                                       chroma_weight=self.config.chroma_weight,
                                       shade_min=self.config.shade_min,
                                       shade_max=self.config.shade_max,
-                                      shade_residual=self.config.shade_residual)
+                                      shade_residual=self.config.shade_residual,
+                                      background_samples=(
+                                          self.config.matting_background_samples))
             weights = cv2.bitwise_and(weights, weights, mask=support)
         # the pixels too, for cues inside the silhouette (a bottle's end cap face)
         return blob_from_mask(weights, (u0, v0), image_bgr[v0:v1, u0:u1])
