@@ -3,6 +3,7 @@
     .venv/bin/python bench/bench_tracker.py [--pairs 300] [--configs ...] [--node BAG --rate 2.0]
     .venv/bin/python bench/bench_tracker.py --ab /tmp/trk_old/src/ts_tracker [--rounds 3]
     .venv/bin/python bench/bench_tracker.py --bags bags/pour:src/ts_tracker/config/objects/pour.yaml
+    .venv/bin/python bench/bench_tracker.py --switch segmentation.matting_background_samples
 
 1. Core: median and 95th percentile time of ``StereoTracker.process`` on one 640x480 stereo
    pair with 4 objects (red box, green cylinder, blue bottle, yellow box) rendered by ts_sim's
@@ -26,6 +27,10 @@
    gives the node a parameter file (``src/ts_tracker/config/objects/<scene>.yaml``).
 4. ``--bags BAG[:PARAMS] ...``: the core's CPU time per pair on a bag's own images as
    ``track_bag`` tracks it (with the parameter file PARAMS if given).
+5. ``--switch SECTION.FIELD``: in one process, two trackers of each configuration that differ
+   only in that boolean parameter (e.g. ``segmentation.matting_background_samples``) track the
+   benchmark pair in alternating blocks of 20 (``--rounds`` x ``--pairs`` pairs each); prints
+   both CPU medians and their ratio.
 """
 
 from __future__ import annotations
@@ -223,6 +228,38 @@ def bench_ab(old_src: Path, pairs: int, rounds: int, configs: list[str], block: 
         print(f'| {CONFIGS[c]} | {old} ms | {new} ms |')
 
 
+def bench_switch(switch: str, pairs: int, rounds: int, configs: list[str], block: int = 20
+                 ) -> None:
+    """One process, two trackers that differ only in the boolean ``switch``
+    (``section.field`` of the tracker configuration, e.g.
+    ``segmentation.matting_background_samples``): per configuration, ``rounds`` x ``pairs``
+    pairs each in alternating blocks of ``block``; prints the CPU medians and their ratio."""
+    cv2.setNumThreads(1)
+    section, _, field = switch.partition('.')
+    jpeg_left, jpeg_right, info = render_four_objects()
+    left = cv2.imdecode(jpeg_left, cv2.IMREAD_COLOR)
+    right = cv2.imdecode(jpeg_right, cv2.IMREAD_COLOR)
+    for c in configs:
+        base = tracker_config(c) or TrackerConfig()
+        part = getattr(base, section, None)
+        if part is None or not isinstance(getattr(part, field, None), bool):
+            sys.stderr.write(f'bench_tracker: --switch {switch} is not a boolean parameter\n')
+            raise SystemExit(2)
+        trackers = {value: StereoTracker(StereoRig.default(), replace(
+            base, **{section: replace(part, **{field: value})})) for value in (False, True)}
+        times: dict[bool, list[float]] = {False: [], True: []}
+        for _ in range(rounds * max(pairs // block, 1)):
+            for value, tracker in trackers.items():
+                for _ in range(block):
+                    t = time.thread_time()
+                    tracker.process(0.0, left, right, info['pan'], info['tilt'])
+                    times[value].append(time.thread_time() - t)
+        off, on = (1e3 * float(np.median(times[v])) for v in (False, True))
+        print(f'{CONFIGS[c]}: {switch} false {off:.2f} ms, true {on:.2f} ms CPU median per pair '
+              f'({len(times[True])} pairs each, blocks of {block} interleaved; load average '
+              f'{os.getloadavg()[0]:.1f}), ratio {on / off:.3f}', flush=True)
+
+
 def bench_node(bag: Path, rate: float, params: Path | None = None) -> None:
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -311,6 +348,8 @@ def main() -> int:
     parser.add_argument('--ab', type=Path, default=None,
                         help='ts_tracker source folder of another checkout to compare with')
     parser.add_argument('--rounds', type=int, default=3)
+    parser.add_argument('--switch', default=None, metavar='SECTION.FIELD',
+                        help='compare a boolean parameter off and on in one process')
     parser.add_argument('--bags', nargs='+', default=None, metavar='BAG[:PARAMS]',
                         help='time the core on these bags instead (with PARAMS if given)')
     parser.add_argument('--json', action='store_true', help='print only the figures as JSON')
@@ -322,6 +361,9 @@ def main() -> int:
         return 0
     if args.bags:
         bench_bags(args.bags)
+        return 0
+    if args.switch is not None:
+        bench_switch(args.switch, args.pairs, args.rounds, args.configs)
         return 0
     if args.ab is not None:
         bench_ab(args.ab, args.pairs, args.rounds, args.configs)

@@ -107,11 +107,11 @@ def linear_coverage(
     if background_samples:
         # only where the background varies within the window can a single pixel of it
         # explain an edge colour better than its mean: luma variance of the background pixels
-        luma = cv2.bitwise_and(cv2.cvtColor(image_bgr, cv2.COLOR_BGR2GRAY), outer * 255)
-        luma = luma.astype(np.float32)
-        sums = [np.take(cv2.boxFilter(x, cv2.CV_32F, size, normalize=False,
-                                      borderType=cv2.BORDER_CONSTANT), band)
-                for x in (luma, luma * luma)]
+        luma = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2GRAY)
+        luma = cv2.bitwise_and(luma, luma, mask=outer)
+        sums = [np.take(f(luma, cv2.CV_32F, size, normalize=False,
+                          borderType=cv2.BORDER_CONSTANT), band)
+                for f in (cv2.boxFilter, cv2.sqrBoxFilter)]
         count = np.maximum(background_sums[3] * np.float32(1.0 / 255.0), np.float32(1.0))
         varied = sums[1] / count - (sums[0] / count) ** 2 > _SAMPLE_LUMA_STD ** 2
         sampled = _sampled_background(image_bgr, outer, band, window_px, colour, F, B,
