@@ -29,8 +29,15 @@ far off the line from B to F, so the projection counts it as background. For a b
 colour the line leaves a residual of more than ``shade_residual`` (the metric's distance, colours
 / 255), ``c = alpha s F + (1 - alpha) B`` with a shade ``s`` in [``shade_min``, ``shade_max``]
 is fitted instead (two linear unknowns, alpha s and alpha, in the same metric; s clipped, then
-alpha projected for that s), and its alpha is taken where it is larger. No ROS, numpy and
-OpenCV.
+alpha projected for that s), and its alpha is taken where it is larger.
+
+Nor is the background one colour where something thin lies behind the edge: the mean of a dark
+stroke and a light wall is neither, and an edge pixel over the stroke, darker than that mean as
+a green object is, counts as more object. With ``background_samples``, where the background's
+luma varies within the window and an edge colour lies off the segment from the mean B to F,
+the single background pixels 2 and 3 px away in 8 directions are tried as B, and the one whose
+segment to F passes nearest the colour is taken if nearer than the mean's (a background chosen
+by how well it explains the colour, as sampling-based matting does). No ROS, numpy and OpenCV.
 """
 
 from __future__ import annotations
@@ -73,7 +80,8 @@ def linear_coverage(
     dilated by ``band_px``, and in the band between the matted alpha with F and B averaged over
     a (2 ``window_px`` + 1)^2 window and colour differences weighted by
     :func:`colour_metric` (``chroma_weight``), a shaded F where ``shade_min`` < ``shade_max``
-    and the line leaves a residual above ``shade_residual`` (module docstring). Pixels whose
+    and the line leaves a residual above ``shade_residual``, single background pixels as B with
+    ``background_samples`` where the background varies (module docstring). Pixels whose
     window has no core or no background, or whose F and B are too alike, keep their soft
     membership."""
     core = (weights >= 0.5).view(np.uint8)
