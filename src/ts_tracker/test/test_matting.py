@@ -143,11 +143,11 @@ def test_luma_weighted_matting_is_nearer_the_centroid_through_jpeg() -> None:
     assert rms[0.1] < 0.8 * rms[1.0]
 
 
-def test_a_dark_face_a_band_wide_counts_as_object() -> None:
-    # a green bar lit from the side whose end face, 1.6 px wide, is at half the lit colour (a
-    # bottle's bottom cap turned from the light), over a brown table of about the bar's luma:
-    # against the lit core's colour alone that face looks like background
-    size, samples = 48, 8
+def _bar_with_a_face(lit_end: float, face: float, shade: float,
+                     background_bgr: tuple[float, float, float], size: int = 48,
+                     samples: int = 8) -> tuple[np.ndarray, np.ndarray]:
+    """A green bar lit up to ``lit_end`` whose end face, ``face`` px wide, is at ``shade`` of
+    the lit colour, over ``background_bgr``; also the true coverage."""
     offsets = (np.arange(samples) + 0.5) / samples
     yy, xx = np.mgrid[0:size, 0:size]
     lit = np.zeros((size, size))
@@ -156,15 +156,20 @@ def test_a_dark_face_a_band_wide_counts_as_object() -> None:
         for ox in offsets:
             x, y = xx + ox, yy + oy
             inside = (y >= 16.0) & (y <= 32.0) & (x >= 6.0)
-            lit += inside & (x < 30.3)
-            dark += inside & (x >= 30.3) & (x < 31.9)
+            lit += inside & (x < lit_end)
+            dark += inside & (x >= lit_end) & (x < lit_end + face)
     lit, dark = lit / samples ** 2, dark / samples ** 2
-    brown = np.array([70.0, 110.0, 150.0])
-    image = (lit[..., None] * GREEN_BGR + dark[..., None] * 0.5 * GREEN_BGR
-             + (1.0 - lit - dark)[..., None] * brown)
-    image = np.clip(np.round(image), 0, 255).astype(np.uint8)
+    image = (lit[..., None] * GREEN_BGR + dark[..., None] * shade * GREEN_BGR
+             + (1.0 - lit - dark)[..., None] * np.array(background_bgr))
+    return np.clip(np.round(image), 0, 255).astype(np.uint8), lit + dark
+
+
+def test_a_dark_face_a_band_wide_counts_as_object() -> None:
+    # a green bar lit from the side whose end face, 1.6 px wide, is at half the lit colour (a
+    # bottle's bottom cap turned from the light), over a brown table of about the bar's luma:
+    # against the lit core's colour alone that face looks like background
+    image, truth = _bar_with_a_face(30.3, 1.6, 0.5, (70.0, 110.0, 150.0))
     soft = soft_membership(cv2.cvtColor(image, cv2.COLOR_BGR2HSV), GREEN_HSV, 15.0, 20.0)
-    truth = lit + dark
     rows = slice(19, 30)  # away from the bar's long edges
     # the area right of x = 29 along each row: where the bar ends, 2.9 px of it
     one_colour = linear_coverage(image, soft, shade_min=1.0, shade_max=1.0,
@@ -176,6 +181,23 @@ def test_a_dark_face_a_band_wide_counts_as_object() -> None:
     # no background pixel explains the face better than the table does
     sampled = linear_coverage(image, soft)[rows, 29:].sum(1)
     assert np.abs(sampled - true_end).max() < 0.2
+
+
+@pytest.mark.parametrize(('lit_end', 'face', 'pure'), [
+    (30.3, 0.5, True), (30.6, 1.2, True), (30.9, 0.8, True),
+    (30.3, 0.8, False), (30.6, 0.5, False), (30.9, 1.2, False)])
+def test_a_face_darker_than_the_object_covering_part_of_a_pixel(lit_end: float, face: float,
+                                                                 pure: bool) -> None:
+    # the pixel that the dark face covers only in part (the rest light wall) is darker than the
+    # lit bar, beyond F on the line from B: clipped to 1 it would count as fully covered (0.25
+    # px too long an end); the shaded model's alpha there is the face's share
+    image, truth = _bar_with_a_face(lit_end, face, 0.45, (190.0, 190.0, 190.0))
+    soft = soft_membership(cv2.cvtColor(image, cv2.COLOR_BGR2HSV), GREEN_HSV, 15.0, 20.0)
+    rows = slice(19, 30)
+    error = (linear_coverage(image, soft)[rows, 25:].sum(1) - truth[rows, 25:].sum(1)).mean()
+    # right where that pixel is a fair share of face; where the face leaves only a sliver in
+    # the next pixel (its colour near the wall's, on the line) the end stays about 0.1 px long
+    assert abs(error) < (0.02 if pure else 0.15)
 
 
 def test_shading_leaves_a_lit_edge_alone() -> None:
@@ -224,8 +246,9 @@ def test_background_samples_see_a_stroke_behind_an_edge(top: float,
     soft = soft_membership(cv2.cvtColor(image, cv2.COLOR_BGR2HSV), GREEN_HSV, 15.0, 20.0)
     on_stroke = slice(int(stroke[0]), int(np.ceil(stroke[1])))
     top_edge = slice(12, 28)
-    mean = linear_coverage(image, soft, background_samples=False)
-    sampled = linear_coverage(image, soft)
+    # one colour for the bar (no shaded model), so that only the background differs
+    mean = linear_coverage(image, soft, shade_min=1.0, shade_max=1.0, background_samples=False)
+    sampled = linear_coverage(image, soft, shade_min=1.0, shade_max=1.0)
     # the top edge's position per column: the area above row 28 against the truth's
     assert np.abs((mean - truth)[top_edge, on_stroke].sum(0)).max() > 0.8
     assert np.abs((sampled - truth)[top_edge, on_stroke].sum(0)).max() < 0.4

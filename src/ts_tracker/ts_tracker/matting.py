@@ -29,7 +29,9 @@ far off the line from B to F, so the projection counts it as background. For a b
 colour the line leaves a residual of more than ``shade_residual`` (the metric's distance, colours
 / 255), ``c = alpha s F + (1 - alpha) B`` with a shade ``s`` in [``shade_min``, ``shade_max``]
 is fitted instead (two linear unknowns, alpha s and alpha, in the same metric; s clipped, then
-alpha projected for that s), and its alpha is taken where it is larger.
+alpha projected for that s), and its alpha is taken where it is larger, or where the line's
+alpha exceeds 1: a colour darker than F along the line is no mix of F and B, but a darker face
+covering part of the pixel.
 
 Nor is the background one colour where something thin lies behind the edge: the mean of a dark
 stroke and a light wall is neither, and an edge pixel over the stroke, darker than that mean as
@@ -156,8 +158,9 @@ def _shaded_alpha(alpha: NDArray[np.float32], off_line: NDArray[np.intp],
                   F: NDArray[np.float32], B: NDArray[np.float32], chroma_weight: float,
                   shade_min: float, shade_max: float) -> NDArray[np.float32]:
     """``alpha`` with its ``off_line`` entries (those whose line B-F leaves the squared residual
-    ``residual2``) replaced by the larger alpha of the shaded model c - B = (alpha s) F - alpha B
-    where that model explains the colour (``colour_minus_B``, ``F``, ``B``: (3, m) channel-major,
+    ``residual2``) replaced by the alpha of the shaded model c - B = (alpha s) F - alpha B where
+    that model explains the colour: the larger of the two, or the shaded one where the line's
+    exceeds 1 (``colour_minus_B``, ``F``, ``B``: (3, m) channel-major,
     the off-line columns only). Computed in the metric's square-root space (Y, sqrt(w) Cb,
     sqrt(w) Cr), where its products are plain dot products."""
     vectors = _root_metric32(chroma_weight) @ np.stack([F, B, colour_minus_B])  # (3, 3, m)
@@ -185,7 +188,10 @@ def _shaded_alpha(alpha: NDArray[np.float32], off_line: NDArray[np.intp],
     # leaves the colour off both models)
     take = solvable & (rest2 < _EXPLAINED * residual2)
     out = alpha.copy()
-    out[off_line] = np.where(take, np.maximum(alpha[off_line], shaded), alpha[off_line])
+    # a colour beyond F on the line (alpha > 1) is no mix of F and B at all: there the shaded
+    # model's alpha stands (a darker face covering part of the pixel), elsewhere the larger one
+    line = alpha[off_line]
+    out[off_line] = np.where(take, np.where(line > 1.0, shaded, np.maximum(line, shaded)), line)
     return out
 
 
