@@ -156,13 +156,16 @@ class HumanModelNode(Node):
     def on_index(self, msg: Int32) -> None:
         # the frame count of the segment that ends tells a frame lost before this node (bag
         # replay, DDS) from one lost after it
-        ended = '' if self._index is None else (
-            f' (index {self._index}: {self.frames - self._segment_start} frames)')
+        ended = '' if self._index is None else f' ({self.segment_frames()})'
         self._segment_start = self.frames
         self._index = int(msg.data)
         self.pipeline.reset()
         self.get_logger().info(
             f'demonstration index {msg.data}: speed filter and warm start reset{ended}')
+
+    def segment_frames(self) -> str:
+        """How many marker frames the current demonstration index has had."""
+        return f'index {self._index}: {self.frames - self._segment_start} frames'
 
     def on_markers(self, msg: MarkerArray) -> None:
         try:
@@ -211,9 +214,8 @@ def main(args: list[str] | None = None) -> None:
         raise SystemExit(2) from None
     finally:
         if node is not None:
-            sys.stderr.write(f'human_model: {node.frames} marker frames processed, '
-                             f'{node.frames - node._segment_start} since the last index change '
-                             f'(index {node._index})\n')
+            sys.stderr.write(f'human_model: {node.frames} marker frames processed, since the '
+                             f'last index change {node.segment_frames()}\n')
             node.destroy_node()
         rclpy.try_shutdown()
 

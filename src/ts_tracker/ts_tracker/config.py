@@ -46,11 +46,11 @@ _DESCRIPTIONS = {
     'segmentation.shade_residual': 'linear edges: distance of an edge colour from the '
                                    'background-object line (colours / 255) above which the '
                                    'shaded colour is tried',
-    'segmentation.matting_background_samples': 'linear edges: an edge colour off the line '
-                                               'from the mean background is matted against '
-                                               'the single nearby background pixel that '
-                                               'explains it best (a thin stroke behind an '
-                                               'edge)',
+    'segmentation.matting_background_samples': 'linear edges: where the background varies, '
+                                               'an edge colour off the line from the mean '
+                                               'background is matted against the single '
+                                               'nearby background pixel that explains it '
+                                               'best (a thin stroke behind an edge)',
     'stereo.epipolar_tolerance_px': 'largest row difference of matched rectified centroids (px)',
     'stereo.epipolar_fraction': 'extra row tolerance as a fraction of the blob minor extent',
     'stereo.min_depth_m': 'nearest accepted depth (m)',

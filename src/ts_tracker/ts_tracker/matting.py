@@ -226,18 +226,18 @@ def _sampled_background(
     inside = (y >= 0) & (y < h) & (x >= 0) & (x < w)
     index = np.where(inside, y * w + x, 0)
     valid = inside & (np.take(background.ravel(), index) > 0)
-    # candidate backgrounds (3, K, m) in the metric's root space: the ROI transformed once
-    planes = cv2.transform(image_bgr.astype(np.float32) * np.float32(1.0 / 255.0), root)
-    samples = np.stack([np.take(planes[..., i].ravel(), index) for i in range(3)])
-    sample_residual = _line_residual2(c[:, None], f[:, None], samples)
+    # candidate backgrounds, colours / 255, (K, m, 3) and in the metric's root space (3, K, m)
+    samples = np.take(image_bgr.reshape(-1, 3), index, axis=0).astype(np.float32)
+    samples *= np.float32(1.0 / 255.0)
+    rooted = np.moveaxis(samples @ root.T, -1, 0)
+    sample_residual = _line_residual2(c[:, None], f[:, None], rooted)
     sample_residual[~valid] = np.inf
     best = np.argmin(sample_residual, axis=0)
     columns = np.arange(suspect.size)
     better = np.flatnonzero(sample_residual[best, columns] < residual)
     if better.size == 0:
         return None
-    chosen = samples[:, best[better], better]
-    return suspect[better], (_inverse_root_metric32() @ chosen).astype(np.float32)
+    return suspect[better], np.ascontiguousarray(samples[best[better], better].T)
 
 
 def _line_residual2(c: NDArray[np.float32], f: NDArray[np.float32], b: NDArray[np.float32]
@@ -253,12 +253,6 @@ def _line_residual2(c: NDArray[np.float32], f: NDArray[np.float32], b: NDArray[n
     e1 -= alpha * d1
     e2 -= alpha * d2
     return e0 * e0 + e1 * e1 + e2 * e2
-
-
-@functools.lru_cache(maxsize=1)
-def _inverse_root_metric32() -> NDArray[np.float32]:
-    """Y, Cb, Cr -> BGR (the inverse of :func:`_root_metric32` at weight 1)."""
-    return np.linalg.inv(_BGR_TO_YCC).astype(np.float32)
 
 
 @functools.lru_cache(maxsize=8)

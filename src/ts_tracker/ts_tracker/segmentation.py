@@ -92,7 +92,10 @@ class SegmentationConfig:
     ``matting_window_px`` and chroma differences weighted by ``chroma_weight`` against luma
     (JPEG keeps chroma at half resolution), and an edge pixel off the line between the two
     colours (residual above ``shade_residual``) matted against the object colour shaded by
-    ``shade_min``-``shade_max`` (a face turned from the light; equal values: one colour)."""
+    ``shade_min``-``shade_max`` (a face turned from the light; equal values: one colour);
+    with ``matting_background_samples``, where the background varies within the window, an
+    edge colour off the line is matted against the single nearby background pixel that
+    explains it best (a thin dark stroke behind an edge)."""
 
     downscale: int = 2
     morphology_kernel: int = 3
