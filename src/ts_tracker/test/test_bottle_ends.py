@@ -167,3 +167,71 @@ def test_a_least_contrast_makes_candidates_that_would_show_a_face_unlikely_befor
     assert cost[0] < 1.0 < cost[1] < cost[2]
     flat = BottleEnds(BottleModel(0.065, 0.2), StereoRig.default())  # no assumption: flat light
     assert not flat._cap_cost(caps, faces).any()
+
+
+_POUR_PROFILE = (1.0, 0.0, 1.0, 0.62, 0.75, 0.72, 0.36, 0.8, 0.36, 1.0)
+
+
+def _tips_at(ends, centre: np.ndarray, elevation_deg: float, scale: float, bias_px: float
+             ) -> tuple[np.ndarray, int, list]:
+    """The candidate axes of ``BottleEnds.refine`` about the baseline direction at ``centre``,
+    the candidate nearest ``elevation_deg`` and the tips a silhouette at that elevation shows,
+    lengths scaled by ``scale`` (the bottle farther than ``centre`` by 1 / scale) plus
+    ``bias_px`` (edges matted that far out)."""
+    from ts_tracker.bottle_ends import _ELEVATIONS, _project
+
+    sight = centre / np.linalg.norm(centre)
+    across = np.array([1.0, 0.0, 0.0]) - sight[0] * sight
+    across /= np.linalg.norm(across)
+    axes = np.cos(_ELEVATIONS)[:, None] * across + np.sin(_ELEVATIONS)[:, None] * sight
+    k = int(np.argmin(np.abs(_ELEVATIONS - math.radians(elevation_deg))))
+    eyes = (np.zeros(3), np.array([ends.rig.baseline, 0.0, 0.0]))
+    directions = []
+    for eye in eyes:
+        ends_px = _project(ends.rig.left, np.stack([
+            centre - ends._below_reference * axes[k], centre + ends._above_reference * axes[k],
+            centre]), eye)
+        directions.append(tuple((p - ends_px[2]) / np.linalg.norm(p - ends_px[2])
+                                for p in ends_px[:2]))
+    lengths = scale * ends.predicted_tips(centre, axes, directions)[:, k] + bias_px
+    tips = [(lengths[2 * v] * directions[v][0], lengths[2 * v + 1] * directions[v][1])
+            for v in range(2)]
+    return axes, k, tips
+
+
+@pytest.mark.parametrize('elevation_deg', [-9.0, -4.0, 3.0, 7.0])
+def test_the_tips_give_the_elevation_and_the_depth_of_a_bottle_the_centre_misplaces(
+        elevation_deg: float) -> None:
+    """Tips of a bottle 1.5 % farther than the centre passed (all lengths 1.5 % short), matted
+    0.2 px wide: the tips' cost is least within 1 deg of the true elevation, and their
+    scale without the bias gives the depth within 0.1 %; without the common scale (its prior
+    tight) the cost is least elsewhere."""
+    from ts_tracker.bottle_ends import _ELEVATIONS, BottleEnds
+    from ts_tracker.bottle_prior import BottleModel
+
+    centre = np.array([0.04, 0.03, 1.15])
+    model = BottleModel(0.065, 0.2, _POUR_PROFILE)
+    ends = BottleEnds(model, StereoRig.default(), tip_bias_px=0.2)
+    axes, k, tips = _tips_at(ends, centre, elevation_deg, 1.0 / 1.015, 0.2)
+    cost, scale, scale_std = ends._tip_cost(centre, axes, tips)
+    best = int(np.argmin(cost))
+    assert abs(math.degrees(_ELEVATIONS[best] - _ELEVATIONS[k])) <= 1.0, (best, k)
+    depth = centre[2] / scale[k]
+    assert abs(depth / (1.015 * centre[2]) - 1.0) < 1e-3, depth
+    assert 0.001 < scale_std[k] / scale[k] < 0.01  # 0.35 px over four ~38 px tips
+    rigid = BottleEnds(model, StereoRig.default(), tip_bias_px=0.2, tip_scale_std=1e-6)
+    rigid_best = int(np.argmin(rigid._tip_cost(centre, axes, tips)[0]))
+    assert abs(math.degrees(_ELEVATIONS[rigid_best] - _ELEVATIONS[k])) > 1.0, rigid_best
+
+
+def test_the_tips_depth_is_weighed_against_the_centroids() -> None:
+    """The matcher moves a bottle's position along its ray from the left camera to the
+    inverse-variance mean of the centroids' depth and the tips'."""
+    from ts_tracker.stereo import StereoMatcher
+
+    matcher = StereoMatcher(StereoRig.default(), StereoConfig(centroid_depth_std=0.01))
+    position = np.array([0.1, -0.05, 1.0])
+    moved = matcher._with_tip_depth(position, 1.02, 0.0025)  # weights 16 : 1
+    assert moved[2] == pytest.approx((16.0 * 1.02 + 1.0) / 17.0)
+    assert np.allclose(np.cross(moved, position), 0.0)  # the same ray
+    assert np.allclose(matcher._with_tip_depth(position, 1.02, 1.0), position, atol=2e-4)

@@ -32,19 +32,38 @@ both and fitted per candidate elevation, its size (on seed 11's pour dY was 41-5
 and a within 0.2 px x dY of the true e, against 0.7 px for the silhouette's e). Where neither
 view sees a face darker than the body (a face turned away from both, or lit like the body) the
 cue abstains, unless the face has been seen dark before: its remembered contrast then makes the
-elevations at which a view would see it unlikely. No ROS, numpy and OpenCV only.
+elevations at which a view would see it unlikely.
+
+A fourth cue is the tips: where the silhouette's centre line leaves each end, s_c + e of that
+end's fit. The fit's s_c and e are nearly collinear (sqrt(1 - (t / R)^2) spans only 0.6-1 over
+the lines), so an error of the outer lines' ends, by JPEG's chroma or a colour behind one corner,
+moves e by 2.5 times its size, and e errs by 0.6-0.9 px std while s_c + e errs by 0.2 px (seeds
+11, 79, 89 and 101 of the pour bags, against ts_sim's exact coverage). The tips of both ends in
+both views, measured from the silhouette centroid, are predicted per candidate elevation from the
+bottle model: the end point's projection, plus the rim ellipse's e, minus the silhouette centroid
+that :class:`~ts_tracker.bottle_prior.BottlePrior` predicts. Everything in that prediction
+scales with 1 / depth, and the centre's depth errs by 0.3-1.2 % (a tip of 36 px by 0.1-0.4 px,
+as much as 1.5 deg of elevation), so the four tips share one scale, fitted per candidate with
+a prior of ``tip_scale_std`` about 1 (a silhouette matted a fraction of a pixel too wide
+lengthens all four alike, and the scale takes that too). Without both ends in both views the
+cue abstains. That scale is also a measurement of the depth: lengths go as 1 / depth, and on
+the pour bags it followed the centre's depth error with 0.2-0.4 % std, against 0.8-1.1 % for
+the centroids' disparity, once ``tip_bias_px`` (the matted edge's 0.2 px outside the true one)
+is taken off; :class:`~ts_tracker.stereo.StereoMatcher` weighs the two. No ROS, numpy and
+OpenCV only.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from ts_tracker.bottle_prior import BottleModel
-from ts_tracker.camera_model import StereoRig
+from ts_tracker.bottle_prior import BottleModel, BottlePrior
+from ts_tracker.camera_model import PinholeCamera, StereoRig
 from ts_tracker.segmentation import Blob
 
 Array = NDArray[np.float64]
@@ -70,6 +89,9 @@ _CAP_MIN_DEPTH = 10.0
 # much darker than the body (luma), where its dip reaches the face's own luma
 _CAP_MEMORY_WIDTH_PX = 1.5
 _CAP_MEMORY_DEPTH = 20.0
+# the tips' silhouette centroid is predicted at every this many candidates (1 deg) and
+# interpolated between (each prediction is a convex hull per profile frustum and view)
+_TIP_CENTROID_STRIDE = 5
 
 
 def end_bulge(coverage: NDArray, origin: tuple[int, int], start: Array, outward: Array,
@@ -93,6 +115,14 @@ def _lines(image: NDArray, origin: tuple[int, int], start: Array, outward: Array
     v = start[1] - origin[1] + along[None, :] * outward[1] + offsets[:, None] * normal[1]
     return cv2.remap(np.ascontiguousarray(image, dtype=np.float32), u.astype(np.float32),
                      v.astype(np.float32), cv2.INTER_LINEAR, borderMode=border, borderValue=0)
+
+
+def _project(camera: PinholeCamera, points: Array, eye: Array) -> Array:
+    """Rectified pixels (N, 2) of points (N, 3) of the left rectified frame in the view whose
+    centre is ``eye`` (the right view's is the baseline along x)."""
+    depth = points[:, 2]
+    return np.column_stack([camera.fx * (points[:, 0] - eye[0]) / depth + camera.cx,
+                            camera.fy * points[:, 1] / depth + camera.cy])
 
 
 def _fit_end(coverage: NDArray, origin: tuple[int, int], start: Array, outward: Array,
@@ -165,15 +195,34 @@ def cap_darkness(image_bgr: NDArray[np.uint8], coverage: NDArray, origin: tuple[
     return a, max(depth, 0.0), float(y_body.mean())
 
 
+@dataclass(frozen=True)
+class EndRefinement:
+    """What :meth:`BottleEnds.refine` found: the unit axis (3,) (bottom to top, left
+    rectified frame) and, where the tips were measured, the depth (m, left rectified z) of the
+    reference point they give with its relative standard deviation."""
+
+    axis: Array
+    depth_m: float | None = None
+    depth_std: float | None = None
+
+
 class BottleEnds:
     """Refines the elevation of a bottle's measured axis from both views' bottom-end ellipses."""
 
     def __init__(self, model: BottleModel, rig: StereoRig, bulge_px: float = 0.7,
                  elevation_std_deg: float = 20.0, cap_face: bool = True,
                  cap_noise: tuple[float, float] = (3.0, 0.15),
-                 cap_min_contrast: float = 0.0) -> None:
+                 cap_min_contrast: float = 0.0, tip_px: float = 0.35,
+                 tip_scale_std: float = 0.01, tip_bias_px: float = 0.2) -> None:
         self.model = model
         self.rig = rig
+        # the tips' error (px) and the prior of their common scale (relative std); tip_px 0: the
+        # tips are not used. tip_bias_px: how far the matted edge lies outside the true one (the
+        # pour bags' scale came out 0.45-0.55 % high, 0.17-0.21 px of a 38 px tip)
+        self.tip_px = float(tip_px)
+        self.tip_scale_std = float(tip_scale_std)
+        self.tip_bias_px = float(tip_bias_px)
+        self._silhouette = BottlePrior(model, rig)
         self.bulge_px = bulge_px
         self.elevation_std = math.radians(elevation_std_deg)
         self.cap_face = cap_face
@@ -186,17 +235,20 @@ class BottleEnds:
         # before any: the least contrast of a face in view (0: none assumed)
         self.cap_min_contrast = float(cap_min_contrast)
         self._bottom_radius = float(model.rings[0, 0])
+        self._top_radius = float(model.rings[-1, 0])
         self._below_reference = model.reference_fraction * model.height
+        self._above_reference = model.height - self._below_reference
 
     def reset(self) -> None:
         """Forget the face's contrast (a new scene or light)."""
         self._seen_contrast = None
 
-    def refine(self, left: Blob, right: Blob, upwards: Array, centre: Array) -> Array | None:
-        """The unit axis (3,) (bottom to top, left rectified frame) with the elevation that fits
-        the bottom-end ellipses of the raw blobs ``left`` and ``right`` (with coverage) best, for
-        the measured axis ``upwards`` and reference point ``centre``; None when an end does not
-        fit (then the measured axis stands)."""
+    def refine(self, left: Blob, right: Blob, upwards: Array, centre: Array
+               ) -> EndRefinement | None:
+        """The axis (:class:`EndRefinement`) with the elevation that fits the bottom-end
+        ellipses of the raw blobs ``left`` and ``right`` (with coverage) best, for the measured
+        axis ``upwards`` and reference point ``centre``, and the tips' depth where both ends fit
+        in both views; None when a bottom end does not fit (then the measured axis stands)."""
         if left.coverage is None or right.coverage is None:
             return None
         sight = centre / np.linalg.norm(centre)
@@ -209,6 +261,7 @@ class BottleEnds:
         bottom = centre - self._below_reference * upwards
         eyes = (np.zeros(3), np.array([self.rig.baseline, 0.0, 0.0]))
         bulges = []
+        tips: list[tuple[Array, Array] | None] = []
         for blob, camera, eye in ((left, self.rig.left, eyes[0]), (right, self.rig.right, eyes[1])):
             # the bottom end in the raw view: through the view's rectified frame and R
             point = (bottom - eye) @ camera.R  # rectified -> optical frame (R^T applied)
@@ -227,10 +280,18 @@ class BottleEnds:
                 cap = cap_darkness(blob.image, blob.coverage, blob.coverage_origin,
                                    blob.centroid, outward, radius_px, fit[:3])
             bulges.append((fit[1], eye, cap))
+            if self.tip_px > 0.0:
+                tips.append(self._measured_tips(blob, camera, eye, centre, upwards, outward, fit))
         # Predicted bulges for every candidate elevation: the bottom point moves with it.
         axes = (np.cos(_ELEVATIONS)[:, None] * across + np.sin(_ELEVATIONS)[:, None] * sight)
         bottoms = centre - self._below_reference * axes
         cost = ((_ELEVATIONS - measured) / self.elevation_std) ** 2
+        depths = None  # per candidate: the tips' depth of the reference point and its std
+        if tips and all(tip is not None for tip in tips):
+            tip_cost, scale, scale_std = self._tip_cost(centre, axes, tips)
+            cost = cost + tip_cost
+            # lengths go as 1 / depth
+            depths = float(centre[2]) / scale, scale_std / scale
         faces = []  # per view: the cap face's semi-axis e if the view faces it, else 0
         for e, eye, _ in bulges:
             rays = bottoms - eye
@@ -245,13 +306,87 @@ class BottleEnds:
             faces.append(radius * np.maximum(sine, 0.0))
         caps = [cap for _, _, cap in bulges]
         if any(cap is None for cap in caps):
-            return axes[int(np.argmin(cost))]
+            return self._refinement(axes, int(np.argmin(cost)), depths)
         best = int(np.argmin(cost + self._cap_cost(caps, faces)))
         widths = [float(face[best]) for face in faces]
         view = int(np.argmax(widths))
         if widths[view] >= _CAP_MEMORY_WIDTH_PX and caps[view][1] >= _CAP_MEMORY_DEPTH:
             self._seen_contrast = caps[view][0] / widths[view]
-        return axes[best]
+        return self._refinement(axes, best, depths)
+
+    @staticmethod
+    def _refinement(axes: Array, best: int, depths: tuple[Array, Array] | None
+                    ) -> EndRefinement:
+        if depths is None:
+            return EndRefinement(axes[best])
+        return EndRefinement(axes[best], float(depths[0][best]), float(depths[1][best]))
+
+    def _measured_tips(self, blob: Blob, camera: PinholeCamera, eye: Array, centre: Array,
+                       upwards: Array, outward: Array, bottom_fit: tuple[float, float, float, float]
+                       ) -> tuple[Array, Array] | None:
+        """The bottom and top tips (rectified px, from the rectified silhouette centroid) of the
+        raw ``blob`` whose bottom end fitted ``bottom_fit`` along ``outward``; None when the top
+        end does not fit (occluded, cut, merged with another object)."""
+        top = centre + self._above_reference * upwards
+        point = (top - eye) @ camera.R
+        if point[2] <= 0.0:
+            return None
+        inward = -outward
+        reach = float((camera.project_raw(point[None])[0] - blob.centroid) @ inward)
+        radius_px = self._top_radius * camera.fx / float(point[2])
+        top_fit = _fit_end(blob.coverage, blob.coverage_origin, blob.centroid, inward,
+                           radius_px, reach + 3.0 * radius_px + 6.0)
+        if top_fit is None or top_fit[3] > _MAX_RESIDUAL_PX:
+            return None
+        raw = np.vstack([blob.centroid, blob.centroid + (bottom_fit[0] + bottom_fit[1]) * outward,
+                         blob.centroid + (top_fit[0] + top_fit[1]) * inward])
+        rectified = camera.rectify_point(raw)
+        return rectified[1] - rectified[0], rectified[2] - rectified[0]
+
+    def predicted_tips(self, centre: Array, axes: Array, directions: list[tuple[Array, Array]]
+                       ) -> Array:
+        """The tip lengths (4, K) (rectified px; bottom and top end of the left view, then of the
+        right) the model predicts along the unit image ``directions`` (per view: towards the
+        bottom, towards the top) for the reference point ``centre`` and each candidate axis
+        (K, 3) of the elevations ``_ELEVATIONS`` (module docstring)."""
+        coarse = np.arange(0, len(axes), _TIP_CENTROID_STRIDE)
+        offsets = self._silhouette.offsets(centre, axes[coarse])  # (views, coarse, 2)
+        camera = self.rig.left  # rectified: both views share its intrinsics
+        ends = ((centre - self._below_reference * axes, self._bottom_radius),
+                (centre + self._above_reference * axes, self._top_radius))
+        eyes = (np.zeros(3), np.array([self.rig.baseline, 0.0, 0.0]))
+        predicted = []
+        for view, (eye, view_directions) in enumerate(zip(eyes, directions, strict=True)):
+            centroid = np.column_stack([
+                np.interp(_ELEVATIONS, _ELEVATIONS[coarse], offsets[view, :, c])
+                for c in range(2)]) + _project(camera, centre[None], eye)
+            for direction, (points, radius_m) in zip(view_directions, ends, strict=True):
+                rays = points - eye
+                # the rim ellipse's semi-axis along the image axis (as for the bulge)
+                sine = np.einsum('kc,kc->k', axes, rays) / np.linalg.norm(rays, axis=1)
+                e = radius_m * camera.fx / rays[:, 2] * np.abs(sine)
+                predicted.append((_project(camera, points, eye) - centroid) @ direction + e)
+        return np.stack(predicted)
+
+    def _tip_cost(self, centre: Array, axes: Array, tips: list[tuple[Array, Array]]
+                  ) -> tuple[Array, Array, Array]:
+        """The tips' cost per candidate axis (K, 3): the four measured tip lengths (both ends,
+        both views; ``tips`` per view the vectors from the centroid to the bottom and the top
+        tip) against the model's, with one scale common to them fitted per candidate (module
+        docstring); and per candidate the scale measured / predicted of the lengths less
+        ``tip_bias_px`` (no prior) with its standard deviation."""
+        lengths = [[float(np.linalg.norm(tip)) for tip in view] for view in tips]
+        directions = [(view[0] / length[0], view[1] / length[1])
+                      for view, length in zip(tips, lengths, strict=True)]
+        m = np.array(lengths).reshape(-1, 1)
+        p = self.predicted_tips(centre, axes, directions)
+        weight, prior = 1.0 / self.tip_px ** 2, 1.0 / max(self.tip_scale_std, 1e-9) ** 2
+        # the scale s minimising weight |m - s p|^2 + prior (s - 1)^2, per candidate
+        scale = (weight * (m * p).sum(0) + prior) / (weight * (p * p).sum(0) + prior)
+        cost = weight * ((m - scale * p) ** 2).sum(0) + prior * (scale - 1.0) ** 2
+        # for the depth the scale without its prior, and the lengths less the matted edges' bias
+        norm = (p * p).sum(0)
+        return cost, ((m - self.tip_bias_px) * p).sum(0) / norm, self.tip_px / np.sqrt(norm)
 
     def _cap_cost(self, caps: list[tuple[float, float, float]], faces: list[Array]) -> Array:
         """The cap face's cost per candidate elevation: both views' a (:func:`cap_darkness`)

@@ -71,6 +71,15 @@ _DESCRIPTIONS = {
                                    'at least this many luma levels darker than the body, so '
                                    'where no view shows one the candidates that would are '
                                    'unlikely (0: no assumption; flat-lit objects)',
+    'stereo.end_tip_px': 'with the end ellipses, also fit the silhouette tips (where its centre '
+                         'line leaves each end) of both ends in both views; their assumed error '
+                         '(px; 0: not used)',
+    'stereo.end_tip_scale_std': 'prior of the tips\' common scale (relative std; the centre\'s '
+                                'depth error scales them all alike)',
+    'stereo.end_tip_bias_px': 'how far the matted silhouette edge lies outside the true one at '
+                              'the tips (px), taken off before their scale gives the depth',
+    'stereo.centroid_depth_std': 'assumed relative error of a bottle\'s depth from its '
+                                 'centroids\' disparity, weighed against the tips\' depth',
     'stereo.right_search_window': 'search the right view only where a blob can match a left one '
                                    '(rows, disparities; faster; false: the whole view)',
     'saliency.window_s': 'sliding window of the saliency variances (s)',

@@ -39,7 +39,12 @@ class StereoConfig:
     ellipses (:mod:`ts_tracker.bottle_ends`; 0: never), and with ``end_cap_face`` also from
     the bottom's cap face where a view sees it darker than the body; before any face has been
     seen, ``end_cap_min_contrast`` (luma levels, 0: no assumption) is the least a face in view
-    is assumed darker (a scene lit from above: its object files set it)."""
+    is assumed darker (a scene lit from above: its object files set it). ``end_tip_px`` is the
+    assumed error of the silhouette's tips (where its centre line leaves each end; 0: not
+    used), ``end_tip_scale_std`` the prior of their common scale (relative std),
+    ``end_tip_bias_px`` how far the matted edge lies outside the silhouette's; the tips'
+    scale gives the bottle's depth, weighed against the centroids' disparity's, whose relative
+    error is ``centroid_depth_std``."""
 
     epipolar_tolerance_px: float = 3.0
     epipolar_fraction: float = 0.25
@@ -54,12 +59,22 @@ class StereoConfig:
     end_ellipse_elevation_std_deg: float = 4.0
     end_cap_face: bool = True
     end_cap_min_contrast: float = 0.0
+    end_tip_px: float = 0.35
+    end_tip_scale_std: float = 0.01
+    end_tip_bias_px: float = 0.2
+    centroid_depth_std: float = 0.01
 
     def __post_init__(self) -> None:
         if self.epipolar_tolerance_px <= 0.0 or not (0.0 < self.min_depth_m < self.max_depth_m):
             raise ConfigError('need epipolar_tolerance_px > 0 and 0 < min_depth_m < max_depth_m')
         if not self.end_cap_min_contrast >= 0.0:
             raise ConfigError(f'end_cap_min_contrast must be >= 0, got {self.end_cap_min_contrast}')
+        if not (self.end_tip_px >= 0.0 and self.end_tip_scale_std > 0.0
+                and self.centroid_depth_std > 0.0 and math.isfinite(self.end_tip_bias_px)):
+            raise ConfigError(f'need end_tip_px >= 0, end_tip_scale_std > 0, '
+                              f'centroid_depth_std > 0 and a finite end_tip_bias_px, got '
+                              f'{self.end_tip_px}, {self.end_tip_scale_std}, '
+                              f'{self.centroid_depth_std}, {self.end_tip_bias_px}')
         if self.max_area_ratio < 1.0:
             raise ConfigError(f'max_area_ratio must be >= 1, got {self.max_area_ratio}')
         if not (self.axis_line_px > 0.0 and self.axis_end_px > 0.0):
@@ -212,15 +227,29 @@ class StereoMatcher:
         if isinstance(prior, BottlePrior) and axis is not None:
             upwards = self._towards_top(rl, rr, axis, position, prior.model.reference_fraction)
             elevation_std = None
+            refined = None
             if ends is not None and self._near_epipolar_plane(upwards, position):
                 refined = ends.refine(rl.blob, rr.blob, upwards, position)
                 if refined is not None:
-                    axis = refined if float(refined @ axis) >= 0.0 else -refined
-                    upwards = refined
+                    axis = refined.axis if float(refined.axis @ axis) >= 0.0 else -refined.axis
+                    upwards = refined.axis
                     elevation_std = math.radians(self.config.end_ellipse_elevation_std_deg)
             position = prior.correct(rl.centroid, rr.centroid, upwards, position,
                                      elevation_std=elevation_std)
+            if refined is not None and refined.depth_m is not None:
+                position = self._with_tip_depth(position, refined.depth_m,
+                                                refined.depth_std)
         return StereoMeasurement(position, axis, dv, disparity)
+
+    def _with_tip_depth(self, position: Array, depth_m: float, depth_std: float) -> Array:
+        """``position`` (left rectified frame) moved along its ray from the left camera to the
+        inverse-variance mean of its depth (relative error ``centroid_depth_std``: the
+        centroids' disparity, 0.8-1.1 % on the pour bags' tipped bottle) and the tips' depth
+        ``depth_m`` (relative error ``depth_std``); the ray keeps the left view's image of it."""
+        w_tips = 1.0 / max(depth_std, 1e-9) ** 2
+        w_centroids = 1.0 / self.config.centroid_depth_std ** 2
+        depth = (w_tips * depth_m + w_centroids * float(position[2])) / (w_tips + w_centroids)
+        return position * (depth / float(position[2]))
 
     def _near_epipolar_plane(self, axis: Array, centre: Array) -> bool:
         """Whether ``axis`` lies within ``end_ellipse_max_deg`` of the epipolar plane through

@@ -148,7 +148,10 @@ class StereoTracker:
                     model, rig, self.config.stereo.axis_elevation_std_deg)
                 self._bottle_ends[o.name] = BottleEnds(
                     model, rig, cap_face=self.config.stereo.end_cap_face,
-                    cap_min_contrast=self.config.stereo.end_cap_min_contrast)
+                    cap_min_contrast=self.config.stereo.end_cap_min_contrast,
+                    tip_px=self.config.stereo.end_tip_px,
+                    tip_scale_std=self.config.stereo.end_tip_scale_std,
+                    tip_bias_px=self.config.stereo.end_tip_bias_px)
             elif o.shape != 'none':
                 self._priors[o.name] = ShapePrior(ShapeModel(o.shape, tuple(o.size_m)), rig)
         self._last_axis: dict[str, Array] = {}
