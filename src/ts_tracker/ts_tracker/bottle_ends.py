@@ -89,9 +89,13 @@ _CAP_MIN_DEPTH = 10.0
 # much darker than the body (luma), where its dip reaches the face's own luma
 _CAP_MEMORY_WIDTH_PX = 1.5
 _CAP_MEMORY_DEPTH = 20.0
-# the tips' silhouette centroid is predicted at every this many candidates (1 deg) and
-# interpolated between (each prediction is a convex hull per profile frustum and view)
-_TIP_CENTROID_STRIDE = 5
+# the candidates at which the tips' silhouette centroid is predicted, interpolated between (each
+# prediction is a convex hull per profile frustum and view, 0.12 ms): every 2 deg within 12 deg
+# of the line of sight's normal, where the end caps turn towards or away from a view and the
+# centroid moves most, every 4 deg beyond (on the pour bags as good as every 1 deg, and every
+# 4 deg throughout was worse)
+_TIP_CENTROID_NODES = np.searchsorted(_ELEVATIONS, np.radians(np.concatenate([
+    np.arange(-40.0, -13.0, 4.0), np.arange(-12.0, 12.5, 2.0), np.arange(16.0, 40.5, 4.0)])) - 1e-9)
 
 
 def end_bulge(coverage: NDArray, origin: tuple[int, int], start: Array, outward: Array,
@@ -338,9 +342,13 @@ class BottleEnds:
                            radius_px, reach + 3.0 * radius_px + 6.0)
         if top_fit is None or top_fit[3] > _MAX_RESIDUAL_PX:
             return None
+        # OpenCV's rectification (the stereo module's; it imports this one): the camera model's
+        # own is the same mapping, 0.9 ms slower per call
+        from ts_tracker.stereo import rectify_points
+
         raw = np.vstack([blob.centroid, blob.centroid + (bottom_fit[0] + bottom_fit[1]) * outward,
                          blob.centroid + (top_fit[0] + top_fit[1]) * inward])
-        rectified = camera.rectify_point(raw)
+        rectified = rectify_points(camera, raw)
         return rectified[1] - rectified[0], rectified[2] - rectified[0]
 
     def predicted_tips(self, centre: Array, axes: Array, directions: list[tuple[Array, Array]]
@@ -349,7 +357,7 @@ class BottleEnds:
         right) the model predicts along the unit image ``directions`` (per view: towards the
         bottom, towards the top) for the reference point ``centre`` and each candidate axis
         (K, 3) of the elevations ``_ELEVATIONS`` (module docstring)."""
-        coarse = np.arange(0, len(axes), _TIP_CENTROID_STRIDE)
+        coarse = _TIP_CENTROID_NODES
         offsets = self._silhouette.offsets(centre, axes[coarse])  # (views, coarse, 2)
         camera = self.rig.left  # rectified: both views share its intrinsics
         ends = ((centre - self._below_reference * axes, self._bottom_radius),
