@@ -211,7 +211,8 @@ class EndRefinement:
 
 
 class BottleEnds:
-    """Refines the elevation of a bottle's measured axis from both views' bottom-end ellipses."""
+    """Refines the elevation of a bottle's measured axis from both views' bottom-end ellipses,
+    cap faces and tips, and measures its depth from the tips' scale."""
 
     def __init__(self, model: BottleModel, rig: StereoRig, bulge_px: float = 0.7,
                  elevation_std_deg: float = 20.0, cap_face: bool = True,
@@ -222,7 +223,7 @@ class BottleEnds:
         self.rig = rig
         # the tips' error (px) and the prior of their common scale (relative std); tip_px 0: the
         # tips are not used. tip_bias_px: how far the matted edge lies outside the true one (the
-        # pour bags' scale came out 0.45-0.55 % high, 0.17-0.21 px of a 38 px tip)
+        # pour bags' scale came out 0.43-0.56 % high, 0.16-0.21 px of a 38 px tip)
         self.tip_px = float(tip_px)
         self.tip_scale_std = float(tip_scale_std)
         self.tip_bias_px = float(tip_bias_px)
