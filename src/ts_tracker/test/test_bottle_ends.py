@@ -178,19 +178,18 @@ def _tips_at(ends, centre: np.ndarray, elevation_deg: float, scale: float, bias_
     the candidate nearest ``elevation_deg`` and the tips a silhouette at that elevation shows,
     lengths scaled by ``scale`` (the bottle farther than ``centre`` by 1 / scale) plus
     ``bias_px`` (edges matted that far out)."""
-    from ts_tracker.bottle_ends import _ELEVATIONS, _project
+    from ts_tracker.bottle_ends import _ELEVATIONS
 
     sight = centre / np.linalg.norm(centre)
     across = np.array([1.0, 0.0, 0.0]) - sight[0] * sight
     across /= np.linalg.norm(across)
     axes = np.cos(_ELEVATIONS)[:, None] * across + np.sin(_ELEVATIONS)[:, None] * sight
     k = int(np.argmin(np.abs(_ELEVATIONS - math.radians(elevation_deg))))
-    eyes = (np.zeros(3), np.array([ends.rig.baseline, 0.0, 0.0]))
     directions = []
-    for eye in eyes:
-        ends_px = _project(ends.rig.left, np.stack([
+    for camera in (ends.rig.left, ends.rig.right):
+        ends_px = camera.project_rectified(np.stack([
             centre - ends._below_reference * axes[k], centre + ends._above_reference * axes[k],
-            centre]), eye)
+            centre]))
         directions.append(tuple((p - ends_px[2]) / np.linalg.norm(p - ends_px[2])
                                 for p in ends_px[:2]))
     lengths = scale * ends.predicted_tips(centre, axes, directions)[:, k] + bias_px

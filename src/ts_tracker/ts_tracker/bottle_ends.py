@@ -65,6 +65,7 @@ from numpy.typing import NDArray
 from ts_tracker.bottle_prior import BottleModel, BottlePrior
 from ts_tracker.camera_model import PinholeCamera, StereoRig
 from ts_tracker.segmentation import Blob
+from ts_tracker.stereo import rectify_points
 
 Array = NDArray[np.float64]
 
@@ -119,14 +120,6 @@ def _lines(image: NDArray, origin: tuple[int, int], start: Array, outward: Array
     v = start[1] - origin[1] + along[None, :] * outward[1] + offsets[:, None] * normal[1]
     return cv2.remap(np.ascontiguousarray(image, dtype=np.float32), u.astype(np.float32),
                      v.astype(np.float32), cv2.INTER_LINEAR, borderMode=border, borderValue=0)
-
-
-def _project(camera: PinholeCamera, points: Array, eye: Array) -> Array:
-    """Rectified pixels (N, 2) of points (N, 3) of the left rectified frame in the view whose
-    centre is ``eye`` (the right view's is the baseline along x)."""
-    depth = points[:, 2]
-    return np.column_stack([camera.fx * (points[:, 0] - eye[0]) / depth + camera.cx,
-                            camera.fy * points[:, 1] / depth + camera.cy])
 
 
 def _fit_end(coverage: NDArray, origin: tuple[int, int], start: Array, outward: Array,
@@ -243,6 +236,8 @@ class BottleEnds:
         self._top_radius = float(model.rings[-1, 0])
         self._below_reference = model.reference_fraction * model.height
         self._above_reference = model.height - self._below_reference
+        # the views' centres in the left rectified frame
+        self._eyes = (np.zeros(3), np.array([rig.baseline, 0.0, 0.0]))
 
     def reset(self) -> None:
         """Forget the face's contrast (a new scene or light)."""
@@ -264,29 +259,22 @@ class BottleEnds:
         across /= norm
         measured = math.atan2(float(upwards @ sight), float(upwards @ across))
         bottom = centre - self._below_reference * upwards
-        eyes = (np.zeros(3), np.array([self.rig.baseline, 0.0, 0.0]))
+        top = centre + self._above_reference * upwards
         bulges = []
         tips: list[tuple[Array, Array] | None] = []
-        for blob, camera, eye in ((left, self.rig.left, eyes[0]), (right, self.rig.right, eyes[1])):
-            # the bottom end in the raw view: through the view's rectified frame and R
-            point = (bottom - eye) @ camera.R  # rectified -> optical frame (R^T applied)
-            if point[2] <= 0.0:
+        for blob, camera, eye in zip((left, right), (self.rig.left, self.rig.right), self._eyes,
+                                     strict=True):
+            end = self._end_fit(blob, camera, eye, bottom, self._bottom_radius)
+            if end is None:
                 return None
-            bottom_raw = camera.project_raw(point[None])[0]
-            offset = bottom_raw - blob.centroid
-            outward = blob.axis if float(offset @ blob.axis) >= 0.0 else -blob.axis
-            radius_px = self._bottom_radius * camera.fx / float(point[2])
-            fit = _fit_end(blob.coverage, blob.coverage_origin, blob.centroid, outward,
-                           radius_px, float(offset @ outward) + 3.0 * radius_px + 6.0)
-            if fit is None or fit[3] > _MAX_RESIDUAL_PX:
-                return None
+            fit, outward, radius_px = end
             cap = None
             if self.cap_face and blob.image is not None:
                 cap = cap_darkness(blob.image, blob.coverage, blob.coverage_origin,
                                    blob.centroid, outward, radius_px, fit[:3])
             bulges.append((fit[1], eye, cap))
             if self.tip_px > 0.0:
-                tips.append(self._measured_tips(blob, camera, eye, centre, upwards, outward, fit))
+                tips.append(self._measured_tips(blob, camera, eye, top, outward, fit))
         # Predicted bulges for every candidate elevation: the bottom point moves with it.
         axes = (np.cos(_ELEVATIONS)[:, None] * across + np.sin(_ELEVATIONS)[:, None] * sight)
         bottoms = centre - self._below_reference * axes
@@ -299,16 +287,11 @@ class BottleEnds:
             depths = float(centre[2]) / scale, scale_std / scale
         faces = []  # per view: the cap face's semi-axis e if the view faces it, else 0
         for e, eye, _ in bulges:
-            rays = bottoms - eye
-            distance = np.linalg.norm(rays, axis=1)
-            depth = rays[:, 2]
-            # sin of the view's elevation, positive where it sees the bottom's outer face
-            sine = np.einsum('kc,kc->k', axes, rays) / distance
-            radius = self._bottom_radius * self.rig.left.fx / depth
+            semi_axis = self._rim_semi_axes(axes, bottoms, eye, self._bottom_radius)
             # a Cauchy loss: the fitted e errs with heavy tails (by 1.5-2.8 px where JPEG's
             # blocks move the matted edge of an end seen nearly edge-on)
-            cost = cost + np.log1p(((e - radius * np.abs(sine)) / self.bulge_px) ** 2)
-            faces.append(radius * np.maximum(sine, 0.0))
+            cost = cost + np.log1p(((e - np.abs(semi_axis)) / self.bulge_px) ** 2)
+            faces.append(np.maximum(semi_axis, 0.0))
         caps = [cap for _, _, cap in bulges]
         if any(cap is None for cap in caps):
             return self._refinement(axes, int(np.argmin(cost)), depths)
@@ -326,27 +309,42 @@ class BottleEnds:
             return EndRefinement(axes[best])
         return EndRefinement(axes[best], float(depths[0][best]), float(depths[1][best]))
 
-    def _measured_tips(self, blob: Blob, camera: PinholeCamera, eye: Array, centre: Array,
-                       upwards: Array, outward: Array, bottom_fit: tuple[float, float, float, float]
-                       ) -> tuple[Array, Array] | None:
-        """The bottom and top tips (rectified px, from the rectified silhouette centroid) of the
-        raw ``blob`` whose bottom end fitted ``bottom_fit`` along ``outward``; None when the top
-        end does not fit (occluded, cut, merged with another object)."""
-        top = centre + self._above_reference * upwards
-        point = (top - eye) @ camera.R
+    def _rim_semi_axes(self, axes: Array, points: Array, eye: Array, radius_m: float) -> Array:
+        """Per candidate axis (K, 3): the semi-axis along the image axis (rectified px) of the
+        rim of radius ``radius_m`` about ``points`` (K, 3) seen from ``eye``, R sin(the view's
+        elevation); positive where the view sees the rim's outer face."""
+        rays = points - eye
+        sine = np.einsum('kc,kc->k', axes, rays) / np.linalg.norm(rays, axis=1)
+        return radius_m * self.rig.left.fx / rays[:, 2] * sine
+
+    def _end_fit(self, blob: Blob, camera: PinholeCamera, eye: Array, end: Array,
+                 radius_m: float) -> tuple[tuple[float, float, float, float], Array, float] | None:
+        """The fit (:func:`_fit_end`) of the raw ``blob``'s end nearest the end point ``end``
+        (left rectified frame) of a rim of radius ``radius_m``, its outward image direction and
+        the rim's radius (px); None when it does not fit (occluded, cut, merged)."""
+        # the end point in the raw view: through the view's rectified frame and R
+        point = (end - eye) @ camera.R  # rectified -> optical frame (R^T applied)
         if point[2] <= 0.0:
             return None
-        inward = -outward
-        reach = float((camera.project_raw(point[None])[0] - blob.centroid) @ inward)
-        radius_px = self._top_radius * camera.fx / float(point[2])
-        top_fit = _fit_end(blob.coverage, blob.coverage_origin, blob.centroid, inward,
-                           radius_px, reach + 3.0 * radius_px + 6.0)
-        if top_fit is None or top_fit[3] > _MAX_RESIDUAL_PX:
+        offset = camera.project_raw(point[None])[0] - blob.centroid
+        outward = blob.axis if float(offset @ blob.axis) >= 0.0 else -blob.axis
+        radius_px = radius_m * camera.fx / float(point[2])
+        fit = _fit_end(blob.coverage, blob.coverage_origin, blob.centroid, outward,
+                       radius_px, float(offset @ outward) + 3.0 * radius_px + 6.0)
+        if fit is None or fit[3] > _MAX_RESIDUAL_PX:
             return None
-        # OpenCV's rectification (the stereo module's; it imports this one): the camera model's
-        # own is the same mapping, 0.9 ms slower per call
-        from ts_tracker.stereo import rectify_points
+        return fit, outward, radius_px
 
+    def _measured_tips(self, blob: Blob, camera: PinholeCamera, eye: Array, top: Array,
+                       outward: Array, bottom_fit: tuple[float, float, float, float]
+                       ) -> tuple[Array, Array] | None:
+        """The bottom and top tips (rectified px, from the rectified silhouette centroid) of the
+        raw ``blob`` whose bottom end fitted ``bottom_fit`` along ``outward``, the top end
+        nearest the point ``top``; None when the top end does not fit."""
+        end = self._end_fit(blob, camera, eye, top, self._top_radius)
+        if end is None:
+            return None
+        top_fit, inward, _ = end
         raw = np.vstack([blob.centroid, blob.centroid + (bottom_fit[0] + bottom_fit[1]) * outward,
                          blob.centroid + (top_fit[0] + top_fit[1]) * inward])
         rectified = rectify_points(camera, raw)
@@ -360,21 +358,17 @@ class BottleEnds:
         (K, 3) of the elevations ``_ELEVATIONS`` (module docstring)."""
         coarse = _TIP_CENTROID_NODES
         offsets = self._silhouette.offsets(centre, axes[coarse])  # (views, coarse, 2)
-        camera = self.rig.left  # rectified: both views share its intrinsics
         ends = ((centre - self._below_reference * axes, self._bottom_radius),
                 (centre + self._above_reference * axes, self._top_radius))
-        eyes = (np.zeros(3), np.array([self.rig.baseline, 0.0, 0.0]))
         predicted = []
-        for view, (eye, view_directions) in enumerate(zip(eyes, directions, strict=True)):
+        for view, (camera, eye, view_directions) in enumerate(zip(
+                (self.rig.left, self.rig.right), self._eyes, directions, strict=True)):
             centroid = np.column_stack([
                 np.interp(_ELEVATIONS, _ELEVATIONS[coarse], offsets[view, :, c])
-                for c in range(2)]) + _project(camera, centre[None], eye)
+                for c in range(2)]) + camera.project_rectified(centre[None])
             for direction, (points, radius_m) in zip(view_directions, ends, strict=True):
-                rays = points - eye
-                # the rim ellipse's semi-axis along the image axis (as for the bulge)
-                sine = np.einsum('kc,kc->k', axes, rays) / np.linalg.norm(rays, axis=1)
-                e = radius_m * camera.fx / rays[:, 2] * np.abs(sine)
-                predicted.append((_project(camera, points, eye) - centroid) @ direction + e)
+                e = np.abs(self._rim_semi_axes(axes, points, eye, radius_m))
+                predicted.append((camera.project_rectified(points) - centroid) @ direction + e)
         return np.stack(predicted)
 
     def _tip_cost(self, centre: Array, axes: Array, tips: list[tuple[Array, Array]]

@@ -12,17 +12,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from ts_tracker.bottle_ends import BottleEnds
 from ts_tracker.bottle_prior import BottlePrior
 from ts_tracker.camera_model import PinholeCamera, StereoRig
 from ts_tracker.errors import ConfigError
 from ts_tracker.segmentation import Blob
 from ts_tracker.shape_prior import ShapePrior
+
+if TYPE_CHECKING:  # bottle_ends rectifies with this module's rectify_points
+    from ts_tracker.bottle_ends import BottleEnds
 
 Array = NDArray[np.float64]
 
