@@ -11,7 +11,7 @@ tracker:
       axis_elevation_std_deg: 8.0, right_search_window: true,
       end_ellipse_max_deg: 30.0, end_ellipse_elevation_std_deg: 4.0, end_cap_face: true,
       end_cap_min_contrast: 0.0, end_tip_px: 0.35, end_tip_scale_std: 0.01,
-      end_tip_bias_px: 0.2, centroid_depth_std: 0.01}
+      end_tip_bias_px: 0.2, centroid_depth_std: 0.01, end_tip_axis_std_deg: 0.09}
     saliency: {window_s: 0.6, time_constant_s: 0.2, detrend: true, position_weight: 10000.0,
       orientation_weight: 10.0, min_saliency: 0.5, hysteresis_margin: 0.7, hold_time_constant_s: 3.0,
       lost_timeout_s: 2.0, min_samples: 4, max_speed_mps: 1.5,

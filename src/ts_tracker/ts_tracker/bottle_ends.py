@@ -62,7 +62,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from ts_tracker.bottle_prior import BottleModel, BottlePrior
+from ts_tracker.bottle_prior import MAX_ELEVATION, BottleModel, BottlePrior
 from ts_tracker.camera_model import PinholeCamera, StereoRig
 from ts_tracker.segmentation import Blob
 from ts_tracker.stereo import rectify_points
@@ -95,6 +95,13 @@ _CAP_MEMORY_DEPTH = 20.0
 # of the line of sight's normal, where the end caps turn towards or away from a view and the
 # centroid moves most, every 4 deg beyond (on the pour bags as good as every 1 deg, and every
 # 4 deg throughout was worse)
+# the tips' rim circles, points per circle (their support refined by a parabola)
+_TIP_RIM_POINTS = 48
+# away from the epipolar plane (refine_with_tips): candidates 0.1 deg apart about the measured
+# elevation, the silhouette centroid predicted about every 2 deg of them (no end cap turns
+# there, the centroid moves smoothly)
+_TILT_STEP = math.radians(0.1)
+_TILT_NODE_STEP = math.radians(2.0)
 _TIP_CENTROID_NODES = np.searchsorted(_ELEVATIONS, np.radians(np.concatenate([
     np.arange(-40.0, -13.0, 4.0), np.arange(-12.0, 12.5, 2.0), np.arange(16.0, 40.5, 4.0)])) - 1e-9)
 
@@ -120,6 +127,24 @@ def _lines(image: NDArray, origin: tuple[int, int], start: Array, outward: Array
     v = start[1] - origin[1] + along[None, :] * outward[1] + offsets[:, None] * normal[1]
     return cv2.remap(np.ascontiguousarray(image, dtype=np.float32), u.astype(np.float32),
                      v.astype(np.float32), cv2.INTER_LINEAR, borderMode=border, borderValue=0)
+
+
+def _support(camera: PinholeCamera, rims: Array, direction: Array) -> Array:
+    """Per candidate: how far (rectified px) the rim circle of points ``rims`` (K, P, 3, evenly
+    spaced, left rectified frame) reaches along the unit image ``direction`` once projected
+    into ``camera``: the largest point, refined by the parabola through it and its neighbours
+    (a projected circle's support: its perspective makes the near half of the ellipse reach
+    further than the far one, 0.15-0.3 px of a standing bottle's end seen from above)."""
+    count, points = rims.shape[:2]
+    along = (camera.project_rectified(rims.reshape(-1, 3)) @ direction).reshape(count, points)
+    k = np.argmax(along, axis=1)
+    rows = np.arange(count)
+    before, peak, after = (along[rows, (k - 1) % points], along[rows, k],
+                           along[rows, (k + 1) % points])
+    curvature = before - 2.0 * peak + after
+    curved = curvature < -1e-12
+    vertex = (before - after) ** 2 / (8.0 * np.where(curved, curvature, -1.0))
+    return peak - np.where(curved, vertex, 0.0)
 
 
 def _fit_end(coverage: NDArray, origin: tuple[int, int], start: Array, outward: Array,
@@ -249,32 +274,24 @@ class BottleEnds:
         ellipses of the raw blobs ``left`` and ``right`` (with coverage) best, for the measured
         axis ``upwards`` and reference point ``centre``, and the tips' depth where both ends fit
         in both views; None when a bottom end does not fit (then the measured axis stands)."""
-        if left.coverage is None or right.coverage is None:
+        frame = self._elevation_frame(left, right, upwards, centre)
+        if frame is None:
             return None
-        sight = centre / np.linalg.norm(centre)
-        across = upwards - float(upwards @ sight) * sight
-        norm = float(np.linalg.norm(across))
-        if norm < 1e-6:
+        sight, across, measured = frame
+        views = self._view_ends(left, right, upwards, centre)
+        if views is None:
             return None
-        across /= norm
-        measured = math.atan2(float(upwards @ sight), float(upwards @ across))
-        bottom = centre - self._below_reference * upwards
-        top = centre + self._above_reference * upwards
         bulges = []
         tips: list[tuple[Array, Array] | None] = []
-        for blob, camera, eye in zip((left, right), (self.rig.left, self.rig.right), self._eyes,
-                                     strict=True):
-            end = self._end_fit(blob, camera, eye, bottom, self._bottom_radius)
-            if end is None:
-                return None
-            fit, outward, radius_px = end
+        for blob, eye, (fit, outward, radius_px, tip) in zip((left, right), self._eyes, views,
+                                                             strict=True):
             cap = None
             if self.cap_face and blob.image is not None:
                 cap = cap_darkness(blob.image, blob.coverage, blob.coverage_origin,
                                    blob.centroid, outward, radius_px, fit[:3])
             bulges.append((fit[1], eye, cap))
             if self.tip_px > 0.0:
-                tips.append(self._measured_tips(blob, camera, eye, top, outward, fit))
+                tips.append(tip)
         # Predicted bulges for every candidate elevation: the bottom point moves with it.
         axes = (np.cos(_ELEVATIONS)[:, None] * across + np.sin(_ELEVATIONS)[:, None] * sight)
         bottoms = centre - self._below_reference * axes
@@ -301,6 +318,76 @@ class BottleEnds:
         if widths[view] >= _CAP_MEMORY_WIDTH_PX and caps[view][1] >= _CAP_MEMORY_DEPTH:
             self._seen_contrast = caps[view][0] / widths[view]
         return self._refinement(axes, best, depths)
+
+    def refine_with_tips(self, left: Blob, right: Blob, upwards: Array, centre: Array,
+                         elevation_std: float) -> EndRefinement | None:
+        """The axis (:class:`EndRefinement`, no depth) with the elevation that the tips of the
+        raw blobs ``left`` and ``right`` fit best, weighed against the elevation of the measured
+        axis ``upwards`` (reference point ``centre``) with its standard deviation
+        ``elevation_std`` (rad): for a bottle away from the epipolar plane, where the two-cue
+        axis already has the elevation to a degree or two and the tips refine it (module
+        docstring). The candidates span 4 standard deviations either side. None when the tips
+        are off, an end does not fit, or a candidate would come within 50 deg of the line of
+        sight (where the predicted centroid is not exact)."""
+        if self.tip_px <= 0.0 or not elevation_std > 0.0:
+            return None
+        frame = self._elevation_frame(left, right, upwards, centre)
+        if frame is None:
+            return None
+        sight, across, measured = frame
+        span = max(4.0 * elevation_std, math.radians(1.0))
+        if abs(measured) + span > MAX_ELEVATION:
+            return None
+        views = self._view_ends(left, right, upwards, centre)
+        if views is None or any(tip is None for *_, tip in views):
+            return None
+        tips = [tip for *_, tip in views]
+        elevations = measured + np.arange(-span, span + 1e-9, _TILT_STEP)
+        # the tips' silhouette centroid every 2 deg or so, interpolated between
+        nodes = np.unique(np.linspace(0, len(elevations) - 1,
+                                      math.ceil(2.0 * span / _TILT_NODE_STEP) + 1
+                                      ).round().astype(int))
+        axes = np.cos(elevations)[:, None] * across + np.sin(elevations)[:, None] * sight
+        cost, _, _ = self._tip_cost(centre, axes, tips, elevations, nodes)
+        cost = cost + ((elevations - measured) / elevation_std) ** 2
+        return EndRefinement(axes[int(np.argmin(cost))])
+
+    def _view_ends(self, left: Blob, right: Blob, upwards: Array, centre: Array
+                   ) -> list[tuple[tuple[float, float, float, float], Array, float,
+                                   tuple[Array, Array] | None]] | None:
+        """Per view (left, right): the bottom end's fit (:func:`_fit_end`), its outward image
+        direction and rim radius (px), and the tips (None where the top end does not fit or the
+        tips are off) for the measured axis ``upwards`` and reference point ``centre``; None
+        when a bottom end does not fit."""
+        bottom = centre - self._below_reference * upwards
+        top = centre + self._above_reference * upwards
+        views = []
+        for blob, camera, eye in zip((left, right), (self.rig.left, self.rig.right), self._eyes,
+                                     strict=True):
+            end = self._end_fit(blob, camera, eye, bottom, self._bottom_radius)
+            if end is None:
+                return None
+            fit, outward, radius_px = end
+            tip = (self._measured_tips(blob, camera, eye, top, outward, fit)
+                   if self.tip_px > 0.0 else None)
+            views.append((fit, outward, radius_px, tip))
+        return views
+
+    @staticmethod
+    def _elevation_frame(left: Blob, right: Blob, upwards: Array, centre: Array
+                         ) -> tuple[Array, Array, float] | None:
+        """The line of sight to ``centre``, the unit direction across it in the plane of it
+        and ``upwards``, and the elevation (rad) of ``upwards`` in that plane; None when a blob
+        has no coverage or the axis lies along the line of sight."""
+        if left.coverage is None or right.coverage is None:
+            return None
+        sight = centre / np.linalg.norm(centre)
+        across = upwards - float(upwards @ sight) * sight
+        norm = float(np.linalg.norm(across))
+        if norm < 1e-6:
+            return None
+        across /= norm
+        return sight, across, math.atan2(float(upwards @ sight), float(upwards @ across))
 
     @staticmethod
     def _refinement(axes: Array, best: int, depths: tuple[Array, Array] | None
@@ -350,28 +437,30 @@ class BottleEnds:
         rectified = rectify_points(camera, raw)
         return rectified[1] - rectified[0], rectified[2] - rectified[0]
 
-    def predicted_tips(self, centre: Array, axes: Array, directions: list[tuple[Array, Array]]
+    def predicted_tips(self, centre: Array, axes: Array, directions: list[tuple[Array, Array]],
+                       elevations: Array = _ELEVATIONS, nodes: Array = _TIP_CENTROID_NODES
                        ) -> Array:
         """The tip lengths (4, K) (rectified px; bottom and top end of the left view, then of the
         right) the model predicts along the unit image ``directions`` (per view: towards the
         bottom, towards the top) for the reference point ``centre`` and each candidate axis
-        (K, 3) of the elevations ``_ELEVATIONS`` (module docstring)."""
-        coarse = _TIP_CENTROID_NODES
+        (K, 3) of the rising ``elevations`` (module docstring); the silhouette centroid is
+        predicted at the candidates ``nodes`` and interpolated between."""
+        coarse = nodes
         offsets = self._silhouette.offsets(centre, axes[coarse])  # (views, coarse, 2)
-        ends = ((centre - self._below_reference * axes, self._bottom_radius),
-                (centre + self._above_reference * axes, self._top_radius))
+        rims = self.model.rim_points(centre, axes, _TIP_RIM_POINTS)  # (K, rings, points, 3)
         predicted = []
-        for view, (camera, eye, view_directions) in enumerate(zip(
-                (self.rig.left, self.rig.right), self._eyes, directions, strict=True)):
+        for view, (camera, view_directions) in enumerate(zip(
+                (self.rig.left, self.rig.right), directions, strict=True)):
             centroid = np.column_stack([
-                np.interp(_ELEVATIONS, _ELEVATIONS[coarse], offsets[view, :, c])
+                np.interp(elevations, elevations[coarse], offsets[view, :, c])
                 for c in range(2)]) + camera.project_rectified(centre[None])
-            for direction, (points, radius_m) in zip(view_directions, ends, strict=True):
-                e = np.abs(self._rim_semi_axes(axes, points, eye, radius_m))
-                predicted.append((camera.project_rectified(points) - centroid) @ direction + e)
+            for direction, rim in zip(view_directions, (rims[:, 0], rims[:, -1]), strict=True):
+                predicted.append(_support(camera, rim, direction)
+                                 - np.einsum('kc,c->k', centroid, direction))
         return np.stack(predicted)
 
-    def _tip_cost(self, centre: Array, axes: Array, tips: list[tuple[Array, Array]]
+    def _tip_cost(self, centre: Array, axes: Array, tips: list[tuple[Array, Array]],
+                  elevations: Array = _ELEVATIONS, nodes: Array = _TIP_CENTROID_NODES
                   ) -> tuple[Array, Array, Array]:
         """The tips' cost per candidate axis (K, 3): the four measured tip lengths (both ends,
         both views; ``tips`` per view the vectors from the centroid to the bottom and the top
@@ -382,7 +471,7 @@ class BottleEnds:
         directions = [(view[0] / length[0], view[1] / length[1])
                       for view, length in zip(tips, lengths, strict=True)]
         m = np.array(lengths).reshape(-1, 1)
-        p = self.predicted_tips(centre, axes, directions)
+        p = self.predicted_tips(centre, axes, directions, elevations, nodes)
         weight, prior = 1.0 / self.tip_px ** 2, 1.0 / max(self.tip_scale_std, 1e-9) ** 2
         # the scale s minimising weight |m - s p|^2 + prior (s - 1)^2, per candidate
         scale = (weight * (m * p).sum(0) + prior) / (weight * (p * p).sum(0) + prior)

@@ -80,6 +80,11 @@ _DESCRIPTIONS = {
                               'the tips (px), taken off before their scale gives the depth',
     'stereo.centroid_depth_std': 'assumed relative error of a bottle\'s depth from its '
                                  'centroids\' disparity, weighed against the tips\' depth',
+    'stereo.end_tip_axis_std_deg': 'a bottle axis farther from the epipolar plane gets its '
+                                   'elevation refined by the silhouette tips, weighed against '
+                                   'the two back-projected planes\' elevation, for which each '
+                                   'view\'s image axis angle errs by this much (deg; 0: not '
+                                   'refined there)',
     'stereo.right_search_window': 'search the right view only where a blob can match a left one '
                                    '(rows, disparities; faster; false: the whole view)',
     'saliency.window_s': 'sliding window of the saliency variances (s)',

@@ -177,5 +177,5 @@ def gaze_error(
     centre = T[:3, :3] @ np.array([geometry.camera_forward, 0.0, geometry.camera_up]) + T[:3, 3]
     d = np.asarray(point_world, dtype=float).reshape(3) - centre
     axis = T[:3, 0]
-    c = float(np.dot(d, axis) / np.linalg.norm(d))
-    return float(math.acos(max(-1.0, min(1.0, c))))
+    # atan2 of sine and cosine: acos near 1 resolves no angle below 1.5e-8 rad
+    return float(math.atan2(float(np.linalg.norm(np.cross(d, axis))), float(np.dot(d, axis))))

@@ -47,7 +47,10 @@ class StereoConfig:
     used), ``end_tip_scale_std`` the prior of their common scale (relative std),
     ``end_tip_bias_px`` how far the matted edge lies outside the silhouette's; the tips'
     scale gives the bottle's depth, weighed against the centroids' disparity's, whose relative
-    error is ``centroid_depth_std``."""
+    error is ``centroid_depth_std``. A bottle's axis farther from the epipolar plane gets its
+    elevation refined by the tips alone, weighed against the two-cue elevation, whose error
+    is that of the two back-projected planes' intersection: each view's image axis angle errs
+    by ``end_tip_axis_std_deg`` (0: not refined there)."""
 
     epipolar_tolerance_px: float = 3.0
     epipolar_fraction: float = 0.25
@@ -66,6 +69,7 @@ class StereoConfig:
     end_tip_scale_std: float = 0.01
     end_tip_bias_px: float = 0.2
     centroid_depth_std: float = 0.01
+    end_tip_axis_std_deg: float = 0.09
 
     def __post_init__(self) -> None:
         if self.epipolar_tolerance_px <= 0.0 or not (0.0 < self.min_depth_m < self.max_depth_m):
@@ -78,6 +82,9 @@ class StereoConfig:
                               f'centroid_depth_std > 0 and a finite end_tip_bias_px, got '
                               f'{self.end_tip_px}, {self.end_tip_scale_std}, '
                               f'{self.centroid_depth_std}, {self.end_tip_bias_px}')
+        if not self.end_tip_axis_std_deg >= 0.0:
+            raise ConfigError(f'end_tip_axis_std_deg must be >= 0, got '
+                              f'{self.end_tip_axis_std_deg}')
         if self.max_area_ratio < 1.0:
             raise ConfigError(f'max_area_ratio must be >= 1, got {self.max_area_ratio}')
         if not (self.axis_line_px > 0.0 and self.axis_end_px > 0.0):
@@ -237,6 +244,12 @@ class StereoMatcher:
                     axis = refined.axis if float(refined.axis @ axis) >= 0.0 else -refined.axis
                     upwards = refined.axis
                     elevation_std = math.radians(self.config.end_ellipse_elevation_std_deg)
+            elif ends is not None and self.config.end_tip_axis_std_deg > 0.0:
+                tilted = ends.refine_with_tips(rl.blob, rr.blob, upwards, position,
+                                               self._plane_elevation_std(rl, rr))
+                if tilted is not None:
+                    axis = tilted.axis if float(tilted.axis @ axis) >= 0.0 else -tilted.axis
+                    upwards = tilted.axis
             position = prior.correct(rl.centroid, rr.centroid, upwards, position,
                                      elevation_std=elevation_std)
             if refined is not None and refined.depth_m is not None:
@@ -253,6 +266,22 @@ class StereoMatcher:
         w_centroids = 1.0 / self.config.centroid_depth_std ** 2
         depth = (w_tips * depth_m + w_centroids * float(position[2])) / (w_tips + w_centroids)
         return position * (depth / float(position[2]))
+
+    def _plane_normals(self, rl: RectifiedBlob, rr: RectifiedBlob) -> tuple[Array, Array]:
+        """Unit normals of the planes through each camera centre and its image axis line."""
+        left, right = self.rig.left, self.rig.right
+        n_left = _cross(_ray(left, rl.centroid), _ray(left, rl.centroid + rl.direction))
+        n_right = _cross(_ray(right, rr.centroid), _ray(right, rr.centroid + rr.direction))
+        return n_left / np.linalg.norm(n_left), n_right / np.linalg.norm(n_right)
+
+    def _plane_elevation_std(self, rl: RectifiedBlob, rr: RectifiedBlob) -> float:
+        """Standard deviation (rad) of the elevation of the axis that the two back-projected
+        planes give: either plane turned by a view's image axis error (``end_tip_axis_std_deg``)
+        moves their intersection within the other by that over the sine of their angle."""
+        n_left, n_right = self._plane_normals(rl, rr)
+        sine = float(np.linalg.norm(_cross(n_left, n_right)))
+        return (math.sqrt(2.0) * math.radians(self.config.end_tip_axis_std_deg)
+                / max(sine, 1e-3))
 
     def _near_epipolar_plane(self, axis: Array, centre: Array) -> bool:
         """Whether ``axis`` lies within ``end_ellipse_max_deg`` of the epipolar plane through
@@ -294,16 +323,12 @@ class StereoMatcher:
         system. When the axis lies in an epipolar plane the two planes coincide and only the
         ends' disparity difference gives the axis' tilt in depth.
         """
-        left, right = self.rig.left, self.rig.right
-        n_left = _cross(_ray(left, rl.centroid), _ray(left, rl.centroid + rl.direction))
-        n_right = _cross(_ray(right, rr.centroid), _ray(right, rr.centroid + rr.direction))
-        n_left /= np.linalg.norm(n_left)
-        n_right /= np.linalg.norm(n_right)
+        n_left, n_right = self._plane_normals(rl, rr)
         ends = self._ends_vector(rl, rr)
         depth = float(centre[2])
         if ends is None or not np.isfinite(depth) or depth <= 0.0:
             return None
-        f = left.fx
+        f = self.rig.left.fx
         # the axis line displaced by axis_line_px at its two ends (in opposite directions)
         s_n2 = 2.0 * (depth * self.config.axis_line_px / f) ** 2
         # each end: lateral error from the mean of two views, depth from the disparity
