@@ -8,7 +8,8 @@ Tracks BAG (default ``bags/pour``) with the object file (default
 ``BottleEnds.refine`` call (the tipped bottle's frames), then times those calls on one core with
 two ``BottleEnds`` that differ only in ``tip_px`` (the file's value, and 0: no tips), in
 alternating rounds over all calls (the machine's speed changes within seconds). Prints the CPU
-medians and their ratio.
+medians and their ratio. Then the same for every ``BottleEnds.refine_with_tips`` call (the
+bottle away from the epipolar plane: standing, held, tilting), whose alternative is no call.
 """
 
 from __future__ import annotations
@@ -34,19 +35,35 @@ def main() -> int:
     args = parser.parse_args()
     cv2.setNumThreads(1)
     config = pipeline_config_from_parameters(load_parameters(args.params))
-    calls, owners = [], []
+    calls, owners, tilted = [], [], []
     refine = bottle_ends.BottleEnds.refine
+    refine_with_tips = bottle_ends.BottleEnds.refine_with_tips
 
     def recording(self, left, right, upwards, centre):
         calls.append((left, right, upwards.copy(), centre.copy()))
         owners.append(self)
         return refine(self, left, right, upwards, centre)
 
+    def recording_tilted(self, left, right, upwards, centre, elevation_std):
+        tilted.append((self, (left, right, upwards.copy(), centre.copy(), elevation_std)))
+        return refine_with_tips(self, left, right, upwards, centre, elevation_std)
+
     bottle_ends.BottleEnds.refine = recording
+    bottle_ends.BottleEnds.refine_with_tips = recording_tilted
     try:
-        track_bag(args.bag, config)
+        frames = len(track_bag(args.bag, config).frames)
     finally:
         bottle_ends.BottleEnds.refine = refine
+        bottle_ends.BottleEnds.refine_with_tips = refine_with_tips
+    if tilted:
+        times_tilted: list[float] = []
+        for _ in range(args.rounds):
+            for ends, call in tilted:
+                start = time.thread_time()
+                ends.refine_with_tips(*call)
+                times_tilted.append(time.thread_time() - start)
+        print(f'refine_with_tips: {len(tilted)} calls in {frames} stereo pairs x {args.rounds} '
+              f'rounds, CPU median {1e3 * float(np.median(times_tilted)):.2f} ms')
     if not calls:
         print(f'{args.bag}: no refined frame (no bottle near the epipolar plane)')
         return 1

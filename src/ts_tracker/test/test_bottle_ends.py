@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import replace
 
@@ -234,3 +235,100 @@ def test_the_tips_depth_is_weighed_against_the_centroids() -> None:
     assert moved[2] == pytest.approx((16.0 * 1.02 + 1.0) / 17.0)
     assert np.allclose(np.cross(moved, position), 0.0)  # the same ray
     assert np.allclose(matcher._with_tip_depth(position, 1.02, 1.0), position, atol=2e-4)
+
+
+def _bottle_views(tracker: StereoTracker, name: str, centre_world: np.ndarray,
+                  axis_world: np.ndarray, tilt: float, supersample: int = 8
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Both views (BGR) of the pour profile's bottle (the tracker's model of object ``name``)
+    on a grey room, each profile frustum filled as the convex hull of its two rim circles on a
+    ``supersample`` times finer grid and averaged down: coverage exact to a few hundredths of a
+    pixel, so what the tips see is the model's geometry (the synthetic renderer's antialiased
+    hulls grow a silhouette by a fraction of a pixel)."""
+    from ts_tracker.camera_model import invert_transform, transform_points
+    from ts_tracker.head_kinematics import DEFAULT_GEOMETRY, camera_poses
+
+    model = tracker._bottle_ends[name].model
+    rims = model.rim_points(centre_world, axis_world[None], 96)[0]
+    poses = camera_poses(0.0, tilt, DEFAULT_GEOMETRY)
+    colour = np.array([30.0, 30.0, 220.0])
+    views = []
+    for camera, frame in ((tracker.rig.left, 'camera_left'), (tracker.rig.right, 'camera_right')):
+        fine = np.zeros((camera.height * supersample, camera.width * supersample), np.uint8)
+        T = invert_transform(poses[frame])
+        for lower, upper in itertools.pairwise(rims):
+            uv = camera.project_raw(transform_points(T, np.vstack([lower, upper])))
+            # fine pixel j covers [j, j + 1) / supersample of a view pixel whose centre is 0
+            corners = (uv + 0.5) * supersample - 0.5
+            hull = cv2.convexHull(np.round(corners * 16).astype(np.int32))
+            cv2.fillConvexPoly(fine, hull, 255, lineType=cv2.LINE_8, shift=4)
+        coverage = cv2.resize(fine.astype(np.float32) / 255.0, (camera.width, camera.height),
+                              interpolation=cv2.INTER_AREA)[..., None]
+        views.append(np.round(coverage * colour + (1.0 - coverage) * 120.0).astype(np.uint8))
+    return views[0], views[1]
+
+
+@pytest.mark.parametrize('lean_deg', [-6.0, 0.0, 5.0])
+def test_the_tips_refine_the_elevation_of_a_standing_bottle(lean_deg: float) -> None:
+    """A standing bottle seen from above, leaning in depth by a few degrees (its axis well away
+    from the epipolar plane): the tips alone are least within 0.5 deg of the true elevation, so
+    a two-cue elevation 2 deg off is pulled towards it by the tips (the matcher's plane error,
+    1-2 deg at 1 m, weighing the two; by 0.2-0.9 deg: the tips change little with the
+    elevation of a standing bottle), and kept where that error is tiny."""
+    from ts_tracker.bottle_ends import _ELEVATIONS
+    from ts_tracker.head_kinematics import DEFAULT_GEOMETRY, camera_poses
+    from ts_tracker.stereo import rectify_blobs
+
+    objects = tuple(replace(o, shape='bottle', size_m=(0.065, 0.065, 0.2), profile=_POUR_PROFILE)
+                    if o.name == 'red' else o for o in DEFAULT_OBJECTS)
+    tracker = StereoTracker(StereoRig.default(), TrackerConfig(
+        objects=objects, segmentation=SegmentationConfig(edge_ramp=15.0, hue_ramp=20.0,
+                                                         linear_edges=True)))
+    tilt, lean = 0.3, math.radians(lean_deg)
+    centre_world = np.array([0.1, 0.05, 0.85])
+    axis_world = np.array([math.sin(lean), 0.0, math.cos(lean)])
+    left, right = _bottle_views(tracker, 'red', centre_world, axis_world, tilt)
+    blobs = [tracker._segmenter.detect(view).blobs['red'][0] for view in (left, right)]
+    T = camera_poses(0.0, tilt, DEFAULT_GEOMETRY)['camera_left']
+    R_world_rect = T[:3, :3] @ tracker.rig.left.R.T
+    centre = R_world_rect.T @ (centre_world - T[:3, 3])
+    ends = tracker._bottle_ends['red']
+    sight, across, elevation = ends._elevation_frame(*blobs, R_world_rect.T @ axis_world, centre)
+    # the tips alone, over the whole candidate range
+    views = ends._view_ends(*blobs, R_world_rect.T @ axis_world, centre)
+    axes = np.cos(_ELEVATIONS)[:, None] * across + np.sin(_ELEVATIONS)[:, None] * sight
+    cost = ends._tip_cost(centre, axes, [tip for *_, tip in views])[0]
+    assert abs(math.degrees(_ELEVATIONS[int(np.argmin(cost))] - elevation)) < 0.5
+    rectified = [rectify_blobs(camera, [blob])[0]
+                 for camera, blob in zip((tracker.rig.left, tracker.rig.right), blobs,
+                                         strict=True)]
+    std = tracker._matcher._plane_elevation_std(*rectified)
+    assert math.radians(1.0) < std < math.radians(2.0)
+    for offset in (-2.0, 2.0):
+        measured = elevation + math.radians(offset)
+        upwards = math.cos(measured) * across + math.sin(measured) * sight
+        refined = ends.refine_with_tips(*blobs, upwards, centre, std)
+        error = math.degrees(math.atan2(refined.axis @ sight, refined.axis @ across) - elevation)
+        assert 0.0 < error * offset < 0.95 * offset * offset, (offset, error)
+        kept = ends.refine_with_tips(*blobs, upwards, centre, math.radians(0.05))
+        kept_error = math.atan2(kept.axis @ sight, kept.axis @ across) - elevation
+        assert abs(math.degrees(kept_error) - offset) < 0.1
+
+
+def test_the_support_of_a_projected_rim_is_its_farthest_point() -> None:
+    """The tips' rim reach (48 points and a parabola) against 20000 points of the circle."""
+    from ts_tracker.bottle_ends import _support
+    from ts_tracker.bottle_prior import BottleModel
+
+    camera = StereoRig.default().right
+    model = BottleModel(0.065, 0.2, _POUR_PROFILE)
+    axes = np.array([[0.0, -0.9, -0.43], [0.99, -0.1, 0.1], [0.3, 0.3, -0.9]])
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    centre = np.array([0.15, -0.05, 1.1])
+    direction = np.array([0.6, -0.8])
+    coarse = model.rim_points(centre, axes, 48)[:, 0]
+    dense = model.rim_points(centre, axes, 20000)[:, 0]
+    exact = (camera.project_rectified(dense.reshape(-1, 3)) @ direction).reshape(3, -1).max(1)
+    assert np.allclose(_support(camera, coarse, direction), exact, atol=2e-3)
+    sampled = (camera.project_rectified(coarse.reshape(-1, 3)) @ direction).reshape(3, -1)
+    assert np.all(exact - sampled.max(1) > -1e-9)  # the parabola only ever adds

@@ -101,7 +101,7 @@ _TIP_RIM_POINTS = 48
 # elevation, the silhouette centroid predicted about every 2 deg of them (no end cap turns
 # there, the centroid moves smoothly)
 _TILT_STEP = math.radians(0.1)
-_TILT_NODE_STEP = math.radians(2.0)
+_TILT_NODE_STEP = math.radians(4.0)
 _TIP_CENTROID_NODES = np.searchsorted(_ELEVATIONS, np.radians(np.concatenate([
     np.arange(-40.0, -13.0, 4.0), np.arange(-12.0, 12.5, 2.0), np.arange(16.0, 40.5, 4.0)])) - 1e-9)
 
@@ -447,16 +447,25 @@ class BottleEnds:
         predicted at the candidates ``nodes`` and interpolated between."""
         coarse = nodes
         offsets = self._silhouette.offsets(centre, axes[coarse])  # (views, coarse, 2)
-        rims = self.model.rim_points(centre, axes, _TIP_RIM_POINTS)  # (K, rings, points, 3)
+        rims = self.model.rim_points(centre, axes[coarse], _TIP_RIM_POINTS)  # (coarse, rings,
+        # points, 3)
+        ends = ((centre - self._below_reference * axes, self._bottom_radius, rims[:, 0]),
+                (centre + self._above_reference * axes, self._top_radius, rims[:, -1]))
         predicted = []
-        for view, (camera, view_directions) in enumerate(zip(
-                (self.rig.left, self.rig.right), directions, strict=True)):
+        for view, (camera, eye, view_directions) in enumerate(zip(
+                (self.rig.left, self.rig.right), self._eyes, directions, strict=True)):
             centroid = np.column_stack([
                 np.interp(elevations, elevations[coarse], offsets[view, :, c])
                 for c in range(2)]) + camera.project_rectified(centre[None])
-            for direction, rim in zip(view_directions, (rims[:, 0], rims[:, -1]), strict=True):
-                predicted.append(_support(camera, rim, direction)
-                                 - np.einsum('kc,c->k', centroid, direction))
+            for direction, (points, radius_m, rim) in zip(view_directions, ends, strict=True):
+                # the end point's projection plus the rim's semi-axis e, for every candidate,
+                # and what the rim's support adds to that (its perspective, smooth in the
+                # elevation: only at the nodes, interpolated)
+                reach = (camera.project_rectified(points) @ direction
+                         + np.abs(self._rim_semi_axes(axes, points, eye, radius_m)))
+                perspective = _support(camera, rim, direction) - reach[coarse]
+                predicted.append(reach + np.interp(elevations, elevations[coarse], perspective)
+                                 - centroid @ direction)
         return np.stack(predicted)
 
     def _tip_cost(self, centre: Array, axes: Array, tips: list[tuple[Array, Array]],
