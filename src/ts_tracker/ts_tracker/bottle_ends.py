@@ -1,4 +1,4 @@
-"""The bottle's bottom-end ellipse in both views: the elevation of a bottle along the baseline.
+"""The bottle's ends in both views: the elevation of its axis from end ellipses, cap face, tips.
 
 A bottle lying along the baseline is degenerate for stereo: both views' image axis lines
 back-project to nearly the same plane, and its tilt towards the cameras (its elevation) shows
@@ -40,8 +40,10 @@ the lines), so an error of the outer lines' ends, by JPEG's chroma or a colour b
 moves e by 2.5 times its size, and e errs by 0.6-0.9 px std while s_c + e errs by 0.2 px (seeds
 11, 79, 89 and 101 of the pour bags, against ts_sim's exact coverage). The tips of both ends in
 both views, measured from the silhouette centroid, are predicted per candidate elevation from the
-bottle model: the end point's projection, plus the rim ellipse's e, minus the silhouette centroid
-that :class:`~ts_tracker.bottle_prior.BottlePrior` predicts. Everything in that prediction
+bottle model: how far the end's projected rim circle reaches along the image axis (its support:
+the end point's projection plus the rim ellipse's e, plus what the perspective adds, the rim's
+near half reaching further than its far half), minus the silhouette centroid that
+:class:`~ts_tracker.bottle_prior.BottlePrior` predicts. Everything in that prediction
 scales with 1 / depth, and the centre's depth errs by 0.3-1.2 % (a tip of 36 px by 0.1-0.4 px,
 as much as 1.5 deg of elevation), so the four tips share one scale, fitted per candidate with
 a prior of ``tip_scale_std`` about 1 (a silhouette matted a fraction of a pixel too wide
@@ -49,8 +51,15 @@ lengthens all four alike, and the scale takes that too). Without both ends in bo
 cue abstains. That scale is also a measurement of the depth: lengths go as 1 / depth, and on
 the pour bags it followed the centre's depth error with 0.2-0.4 % std, against 0.8-1.1 % for
 the centroids' disparity, once ``tip_bias_px`` (the matted edge's 0.2 px outside the true one)
-is taken off; :class:`~ts_tracker.stereo.StereoMatcher` weighs the two. No ROS, numpy and
-OpenCV only.
+is taken off; :class:`~ts_tracker.stereo.StereoMatcher` weighs the two.
+
+Away from the epipolar plane (a bottle standing, held or tilting) the two back-projected planes
+give the elevation, to a degree or two (they meet at the angle the baseline subtends), and only
+the tips refine it (:meth:`BottleEnds.refine_with_tips`): their cost plus a Gaussian of the
+planes' elevation error, over candidates about it. There the tips carry less (a standing
+bottle's bottom tip foreshortens as much as its rim's e grows; the neck's tip carries the
+elevation), so they move the elevation by a fraction of that error. No ROS, numpy and OpenCV
+only.
 """
 
 from __future__ import annotations
