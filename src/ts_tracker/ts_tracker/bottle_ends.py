@@ -107,8 +107,8 @@ _CAP_MEMORY_DEPTH = 20.0
 # the tips' rim circles, points per circle (their support refined by a parabola)
 _TIP_RIM_POINTS = 48
 # away from the epipolar plane (refine_with_tips): candidates 0.1 deg apart about the measured
-# elevation, the silhouette centroid predicted about every 2 deg of them (no end cap turns
-# there, the centroid moves smoothly)
+# elevation, the silhouette centroid predicted about every 4 deg of them (no end cap turns
+# there, the centroid moves smoothly; every 2 deg gave the same figures on the pour bags)
 _TILT_STEP = math.radians(0.1)
 _TILT_NODE_STEP = math.radians(4.0)
 _TIP_CENTROID_NODES = np.searchsorted(_ELEVATIONS, np.radians(np.concatenate([
@@ -352,7 +352,7 @@ class BottleEnds:
             return None
         tips = [tip for *_, tip in views]
         elevations = measured + np.arange(-span, span + 1e-9, _TILT_STEP)
-        # the tips' silhouette centroid every 2 deg or so, interpolated between
+        # the tips' silhouette centroid about every 4 deg, interpolated between
         nodes = np.unique(np.linspace(0, len(elevations) - 1,
                                       math.ceil(2.0 * span / _TILT_NODE_STEP) + 1
                                       ).round().astype(int))
@@ -456,8 +456,8 @@ class BottleEnds:
         predicted at the candidates ``nodes`` and interpolated between."""
         coarse = nodes
         offsets = self._silhouette.offsets(centre, axes[coarse])  # (views, coarse, 2)
-        rims = self.model.rim_points(centre, axes[coarse], _TIP_RIM_POINTS)  # (coarse, rings,
-        # points, 3)
+        # (nodes, rings, points, 3)
+        rims = self.model.rim_points(centre, axes[coarse], _TIP_RIM_POINTS)
         ends = ((centre - self._below_reference * axes, self._bottom_radius, rims[:, 0]),
                 (centre + self._above_reference * axes, self._top_radius, rims[:, -1]))
         predicted = []
