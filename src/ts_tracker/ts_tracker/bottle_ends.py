@@ -104,15 +104,15 @@ _CAP_MEMORY_DEPTH = 20.0
 # of the line of sight's normal, where the end caps turn towards or away from a view and the
 # centroid moves most, every 4 deg beyond (on the pour bags as good as every 1 deg, and every
 # 4 deg throughout was worse)
+_TIP_CENTROID_NODES = np.searchsorted(_ELEVATIONS, np.radians(np.concatenate([
+    np.arange(-40.0, -13.0, 4.0), np.arange(-12.0, 12.5, 2.0), np.arange(16.0, 40.5, 4.0)])) - 1e-9)
 # the tips' rim circles, points per circle (their support refined by a parabola)
 _TIP_RIM_POINTS = 48
 # away from the epipolar plane (refine_with_tips): candidates 0.1 deg apart about the measured
 # elevation, the silhouette centroid predicted about every 4 deg of them (no end cap turns
-# there, the centroid moves smoothly; every 2 deg gave the same figures on the pour bags)
+# there, the centroid moves smoothly)
 _TILT_STEP = math.radians(0.1)
 _TILT_NODE_STEP = math.radians(4.0)
-_TIP_CENTROID_NODES = np.searchsorted(_ELEVATIONS, np.radians(np.concatenate([
-    np.arange(-40.0, -13.0, 4.0), np.arange(-12.0, 12.5, 2.0), np.arange(16.0, 40.5, 4.0)])) - 1e-9)
 
 
 def end_bulge(coverage: NDArray, origin: tuple[int, int], start: Array, outward: Array,
@@ -291,22 +291,20 @@ class BottleEnds:
         if views is None:
             return None
         bulges = []
-        tips: list[tuple[Array, Array] | None] = []
-        for blob, eye, (fit, outward, radius_px, tip) in zip((left, right), self._eyes, views,
-                                                             strict=True):
+        for blob, eye, (fit, outward, radius_px, _) in zip((left, right), self._eyes, views,
+                                                           strict=True):
             cap = None
             if self.cap_face and blob.image is not None:
                 cap = cap_darkness(blob.image, blob.coverage, blob.coverage_origin,
                                    blob.centroid, outward, radius_px, fit[:3])
             bulges.append((fit[1], eye, cap))
-            if self.tip_px > 0.0:
-                tips.append(tip)
+        tips = [tip for *_, tip in views]  # all None when the tips are off
         # Predicted bulges for every candidate elevation: the bottom point moves with it.
         axes = (np.cos(_ELEVATIONS)[:, None] * across + np.sin(_ELEVATIONS)[:, None] * sight)
         bottoms = centre - self._below_reference * axes
         cost = ((_ELEVATIONS - measured) / self.elevation_std) ** 2
         depths = None  # per candidate: the tips' depth of the reference point and its std
-        if tips and all(tip is not None for tip in tips):
+        if all(tip is not None for tip in tips):
             tip_cost, scale, scale_std = self._tip_cost(centre, axes, tips)
             cost = cost + tip_cost
             # lengths go as 1 / depth
