@@ -6,7 +6,7 @@ import cv2
 import numpy as np
 import pytest
 
-from ts_tracker.matting import linear_coverage
+from ts_tracker.matting import linear_coverage, linear_coverages
 from ts_tracker.segmentation import (
     ObjectColour,
     SegmentationConfig,
@@ -264,3 +264,23 @@ def test_background_samples_leave_an_edge_over_a_plain_wall() -> None:
     sampled = linear_coverage(image, soft)
     assert np.abs(sampled - linear_coverage(image, soft, background_samples=False)).max() < 0.02
     assert np.abs(sampled - truth).max() < 0.08
+
+
+def test_regions_matted_together_are_matted_as_alone() -> None:
+    # the segmenter mats all blobs of a view in one call: the regions' pixels laid end to end
+    # must not mix (a stroke behind an edge sampled in the third region, whose pixels start
+    # after two others of other sizes; a region without band in between)
+    disc, _ = _disc_over_two_backgrounds((31.3, 30.6), 14.2, (200, 200, 200), (150, 60, 140))
+    bar, _ = _bar_across_a_stroke(20.3, (30.4, 33.4))
+    face, _ = _bar_with_a_face(30.6, 0.8, 0.45, (190.0, 190.0, 190.0))
+    plain = np.full((10, 12, 3), 90, np.uint8)
+    images = [disc, face[3:, 5:], np.ascontiguousarray(bar[:, 2:70]), plain, bar]
+    softs = [soft_membership(cv2.cvtColor(np.ascontiguousarray(i), cv2.COLOR_BGR2HSV),
+                             GREEN_HSV, 15.0, 20.0) for i in images]
+    alone = [linear_coverage(i, s) for i, s in zip(images, softs, strict=True)]
+    together = linear_coverages(list(zip(images, softs, strict=True)))
+    assert np.abs(alone[2] - linear_coverage(images[2], softs[2], background_samples=False)
+                  ).max() > 0.05  # the samples are taken there
+    for a, t in zip(alone, together, strict=True):
+        assert a.shape == t.shape
+        assert np.array_equal(a, t)

@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from ts_tracker.bottle_prior import BottleModel
 from ts_tracker.errors import ConfigError, ImageError
-from ts_tracker.matting import linear_coverage
+from ts_tracker.matting import linear_coverages
 from ts_tracker.shape_prior import ShapeModel
 
 HsvRange = tuple[tuple[int, int, int], tuple[int, int, int]]
@@ -358,11 +358,13 @@ class ViewSegmenter:
                        first_col + small.shape[1] if band.shape[1] < width else None,
                        first_row + small.shape[0] if band.shape[0] < height else None)
         margin = self.config.roi_margin_px
+        # every object's candidates first: their edges are matted in one pass
+        candidates: list[tuple[ObjectColour, _Region]] = []
         for obj in self.objects:
             mask = thresholds.mask(obj.hsv_ranges)
             out.matched_px[obj.name] = int(cv2.countNonZero(mask)) * s * s
+            out.blobs[obj.name] = []
             contours = self._components(mask, (first_col, first_row))
-            blobs: list[Blob] = []
             if contours:
                 # area of the coarse component (contour polygon plus its boundary pixels)
                 areas = np.array([cv2.contourArea(c) + 0.5 * len(c) + 1.0 for c in contours])
@@ -373,15 +375,17 @@ class ViewSegmenter:
                     if band is not image_bgr and _reaches(contours[i], inner_edges):
                         out.cut_by_window[obj.name] = out.cut_by_window.get(obj.name, 0) + 1
                         continue
-                    blob = self._refine(image_bgr, obj, contours[i], margin)
-                    if blob is None or not (obj.min_area_px <= blob.area <= obj.max_area_px):
-                        continue
-                    if self._cut_by_border(blob, width, height):
-                        out.cut_by_border[obj.name] = out.cut_by_border.get(obj.name, 0) + 1
-                        continue
-                    blobs.append(blob)
+                    candidates.append((obj, self._region(image_bgr, obj, contours[i], margin)))
+        for (obj, _), blob in zip(candidates, self._blobs(image_bgr, candidates),
+                                       strict=True):
+            if blob is None or not (obj.min_area_px <= blob.area <= obj.max_area_px):
+                continue
+            if self._cut_by_border(blob, width, height):
+                out.cut_by_border[obj.name] = out.cut_by_border.get(obj.name, 0) + 1
+                continue
+            out.blobs[obj.name].append(blob)
+        for blobs in out.blobs.values():
             blobs.sort(key=lambda b: -b.area)
-            out.blobs[obj.name] = blobs
         return out
 
     def _components(self, mask: NDArray[np.uint8], origin: tuple[int, int] = (0, 0)
@@ -411,12 +415,12 @@ class ViewSegmenter:
         u0, v0, w, h = blob.bbox
         return u0 <= b or v0 <= b or u0 + w >= width - b or v0 + h >= height - b
 
-    def _refine(
+    def _region(
         self, image_bgr: NDArray[np.uint8], obj: ObjectColour, contour: NDArray[np.int32],
         margin: int,
-    ) -> Blob | None:
-        """Full-resolution blob of one coarse component: threshold its bounding box at full
-        resolution and keep the pixels inside the (slightly dilated) coarse component."""
+    ) -> _Region:
+        """The full-resolution membership of one coarse component: its bounding box thresholded
+        at full resolution, the pixels inside the (slightly dilated) coarse component."""
         s = self.config.downscale
         height, width = image_bgr.shape[:2]
         x, y, w, h = cv2.boundingRect(contour)
@@ -434,22 +438,43 @@ class ViewSegmenter:
             # zero outside the support (a masked AND: faster than numpy's masked assignment)
             weights = cv2.bitwise_and(weights, weights, mask=support)
         else:
-            fine = cv2.bitwise_and(threshold(hsv, obj.hsv_ranges), support)
+            weights = cv2.bitwise_and(threshold(hsv, obj.hsv_ranges), support)
             if self.config.fill_holes:
-                outlines, _ = cv2.findContours(fine, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
-                cv2.drawContours(fine, outlines, -1, 255, thickness=cv2.FILLED)
-            if not self.config.linear_edges:
-                return blob_from_mask(fine, (u0, v0), image_bgr[v0:v1, u0:u1])
-            weights = fine.astype(np.float32) / 255.0
-        if self.config.linear_edges:
-            weights = linear_coverage(image_bgr[v0:v1, u0:u1], weights,
-                                      window_px=self.config.matting_window_px,
-                                      chroma_weight=self.config.chroma_weight,
-                                      shade_min=self.config.shade_min,
-                                      shade_max=self.config.shade_max,
-                                      shade_residual=self.config.shade_residual,
-                                      background_samples=(
-                                          self.config.matting_background_samples))
-            weights = cv2.bitwise_and(weights, weights, mask=support)
+                outlines, _ = cv2.findContours(weights, cv2.RETR_EXTERNAL,
+                                               cv2.CHAIN_APPROX_NONE)
+                cv2.drawContours(weights, outlines, -1, 255, thickness=cv2.FILLED)
+            if self.config.linear_edges:
+                weights = weights.astype(np.float32) / 255.0
+        return _Region((u0, v0), support, weights, image_bgr[v0:v1, u0:u1])
+
+    def _blobs(self, image_bgr: NDArray[np.uint8],
+               candidates: Sequence[tuple[ObjectColour, _Region]]) -> list[Blob | None]:
+        """The blob of each candidate region; with ``linear_edges`` all their edges matted in
+        one :func:`~ts_tracker.matting.linear_coverages` call."""
+        regions = [region for _, region in candidates]
+        if self.config.linear_edges and regions:
+            coverages = linear_coverages(
+                [(r.image, r.weights) for r in regions],
+                window_px=self.config.matting_window_px,
+                chroma_weight=self.config.chroma_weight, shade_min=self.config.shade_min,
+                shade_max=self.config.shade_max, shade_residual=self.config.shade_residual,
+                background_samples=self.config.matting_background_samples)
+            weights = [cv2.bitwise_and(c, c, mask=r.support)
+                       for c, r in zip(coverages, regions, strict=True)]
+        else:
+            weights = [r.weights for r in regions]
         # the pixels too, for cues inside the silhouette (a bottle's end cap face)
-        return blob_from_mask(weights, (u0, v0), image_bgr[v0:v1, u0:u1])
+        return [blob_from_mask(w, r.origin, r.image)
+                for w, r in zip(weights, regions, strict=True)]
+
+
+@dataclass
+class _Region:
+    """One candidate blob's box of the view: its first pixel (u, v), the coarse component's
+    support there, the full-resolution membership (0/255 mask or float32 weights) and the
+    view's pixels."""
+
+    origin: tuple[int, int]
+    support: NDArray[np.uint8]
+    weights: NDArray
+    image: NDArray[np.uint8]
