@@ -329,6 +329,6 @@ def test_the_support_of_a_projected_rim_is_its_farthest_point() -> None:
     coarse = model.rim_points(centre, axes, 48)[:, 0]
     dense = model.rim_points(centre, axes, 20000)[:, 0]
     exact = (camera.project_rectified(dense.reshape(-1, 3)) @ direction).reshape(3, -1).max(1)
-    assert np.allclose(_support(camera, coarse, direction), exact, atol=2e-3)
     sampled = (camera.project_rectified(coarse.reshape(-1, 3)) @ direction).reshape(3, -1)
+    assert np.allclose(_support(sampled), exact, atol=2e-3)
     assert np.all(exact - sampled.max(1) > -1e-9)  # the parabola only ever adds

@@ -205,3 +205,28 @@ def test_triangulation_in_floats_is_the_rigs() -> None:
             assert np.array_equal(got, expected)
         else:
             assert np.isnan(got).all() and np.isnan(expected[2])
+
+
+def test_both_views_pixels_are_each_cameras_projection() -> None:
+    # a calibrated (not the default) rig: the right camera's P has its own Tx only
+    rig = StereoRig.default(focal_px=612.0, baseline_m=0.12)
+    rng = np.random.default_rng(5)
+    points = rng.uniform([-0.4, -0.3, 0.5], [0.4, 0.3, 2.0], (7, 5, 3))
+    pixels = rig.rectified_pixels(points)
+    assert pixels.shape == (2, 7, 5, 2)
+    for view, camera in enumerate((rig.left, rig.right)):
+        expected = camera.project_rectified(points.reshape(-1, 3)).reshape(7, 5, 2)
+        np.testing.assert_allclose(pixels[view], expected, rtol=0.0, atol=1e-9)
+
+
+@pytest.mark.parametrize('nodes', [[0, 3, 9, 10, 19], [0, 19], [2, 7, 15]])
+def test_interpolation_weights_are_numpys_interp(nodes: list[int]) -> None:
+    from ts_tracker.bottle_ends import _interpolation
+
+    rng = np.random.default_rng(6)
+    elevations = np.sort(rng.uniform(-0.6, 0.6, 20))
+    values = rng.normal(size=(len(nodes), 3))
+    weights = _interpolation(elevations, np.array(nodes))
+    for c in range(3):
+        expected = np.interp(elevations, elevations[nodes], values[:, c])
+        np.testing.assert_allclose(weights @ values[:, c], expected, rtol=0.0, atol=1e-12)

@@ -138,22 +138,37 @@ def _lines(image: NDArray, origin: tuple[int, int], start: Array, outward: Array
                      v.astype(np.float32), cv2.INTER_LINEAR, borderMode=border, borderValue=0)
 
 
-def _support(camera: PinholeCamera, rims: Array, direction: Array) -> Array:
-    """Per candidate: how far (rectified px) the rim circle of points ``rims`` (K, P, 3, evenly
-    spaced, left rectified frame) reaches along the unit image ``direction`` once projected
-    into ``camera``: the largest point, refined by the parabola through it and its neighbours
-    (a projected circle's support: its perspective makes the near half of the ellipse reach
-    further than the far one, 0.15-0.3 px of a standing bottle's end seen from above)."""
-    count, points = rims.shape[:2]
-    along = (camera.project_rectified(rims.reshape(-1, 3)) @ direction).reshape(count, points)
-    k = np.argmax(along, axis=1)
-    rows = np.arange(count)
-    before, peak, after = (along[rows, (k - 1) % points], along[rows, k],
-                           along[rows, (k + 1) % points])
+def _support(along: Array) -> Array:
+    """How far a rim circle reaches along an image direction, from its evenly spaced points'
+    projections onto it ``along`` (..., P): the largest, refined by the parabola through it and
+    its neighbours (a projected circle's support: its perspective makes the near half of the
+    ellipse reach further than the far one, 0.15-0.3 px of a standing bottle's end seen from
+    above)."""
+    points = along.shape[-1]
+    k = np.argmax(along, axis=-1)[..., None]
+    before, peak, after = (np.take_along_axis(along, i, axis=-1)[..., 0]
+                           for i in ((k - 1) % points, k, (k + 1) % points))
     curvature = before - 2.0 * peak + after
     curved = curvature < -1e-12
     vertex = (before - after) ** 2 / (8.0 * np.where(curved, curvature, -1.0))
     return peak - np.where(curved, vertex, 0.0)
+
+
+def _interpolation(elevations: Array, nodes: Array) -> Array:
+    """(K, N): the weights that interpolate values at the candidates ``nodes`` (indices into
+    the rising ``elevations``, K) linearly at every candidate, as ``np.interp`` (constant beyond
+    the first and last node), for several quantities in one product."""
+    x, xp = elevations, elevations[nodes]
+    weights = np.zeros((len(x), len(xp)))
+    if len(xp) == 1:
+        weights[:] = 1.0
+        return weights
+    j = np.clip(np.searchsorted(xp, x, side='right') - 1, 0, len(xp) - 2)
+    t = np.clip((x - xp[j]) / (xp[j + 1] - xp[j]), 0.0, 1.0)
+    rows = np.arange(len(x))
+    weights[rows, j] = 1.0 - t
+    weights[rows, j + 1] += t
+    return weights
 
 
 def _fit_end(coverage: NDArray, origin: tuple[int, int], start: Array, outward: Array,
@@ -168,11 +183,15 @@ def _fit_end(coverage: NDArray, origin: tuple[int, int], start: Array, outward: 
     along = np.arange(0.5 * _STEP, reach_px, _STEP)  # midpoints: the sum is the integral
     samples = _lines(coverage, origin, start, outward, offsets, along, cv2.BORDER_CONSTANT)
     ends = samples.sum(axis=1) * (_STEP * scale)
-    basis = np.column_stack([np.ones_like(offsets),
-                             np.sqrt(np.clip(1.0 - (offsets / radius_px) ** 2, 0.0, 1.0)),
-                             offsets])
-    coefficients, *_ = np.linalg.lstsq(basis, ends, rcond=None)
-    residual = float(np.sqrt(np.mean((basis @ coefficients - ends) ** 2)))
+    basis = np.empty((len(offsets), 3))
+    basis[:, 0] = 1.0
+    basis[:, 1] = np.sqrt(np.clip(1.0 - (offsets / radius_px) ** 2, 0.0, 1.0))
+    basis[:, 2] = offsets
+    # least squares by the normal equations (3 unknowns, well conditioned enough: 1e-12 px
+    # from lstsq's SVD, at a third of its time)
+    coefficients = np.linalg.solve(basis.T @ basis, basis.T @ ends)
+    misfit = basis @ coefficients - ends
+    residual = math.sqrt(float(misfit @ misfit) / len(misfit))
     return (float(coefficients[0]), float(coefficients[1]), float(coefficients[2]), residual)
 
 
@@ -366,17 +385,18 @@ class BottleEnds:
         direction and rim radius (px), and the tips (None where the top end does not fit or the
         tips are off) for the measured axis ``upwards`` and reference point ``centre``; None
         when a bottom end does not fit."""
-        bottom = centre - self._below_reference * upwards
-        top = centre + self._above_reference * upwards
+        ends = [(centre - self._below_reference * upwards, self._bottom_radius)]
+        if self.tip_px > 0.0:
+            ends.append((centre + self._above_reference * upwards, self._top_radius))
         views = []
         for blob, camera, eye in zip((left, right), (self.rig.left, self.rig.right), self._eyes,
                                      strict=True):
-            end = self._end_fit(blob, camera, eye, bottom, self._bottom_radius)
-            if end is None:
+            fits = self._end_fits(blob, camera, eye, ends)
+            if fits[0] is None:
                 return None
-            fit, outward, radius_px = end
-            tip = (self._measured_tips(blob, camera, eye, top, outward, fit)
-                   if self.tip_px > 0.0 else None)
+            fit, outward, radius_px = fits[0]
+            tip = (self._measured_tips(blob, camera, outward, fit, fits[1])
+                   if len(fits) > 1 and fits[1] is not None else None)
             views.append((fit, outward, radius_px, tip))
         return views
 
@@ -403,42 +423,49 @@ class BottleEnds:
             return EndRefinement(axes[best])
         return EndRefinement(axes[best], float(depths[0][best]), float(depths[1][best]))
 
-    def _rim_semi_axes(self, axes: Array, points: Array, eye: Array, radius_m: float) -> Array:
+    def _rim_semi_axes(self, axes: Array, points: Array, eye: Array, radius_m: float | Array
+                       ) -> Array:
         """Per candidate axis (K, 3): the semi-axis along the image axis (rectified px) of the
-        rim of radius ``radius_m`` about ``points`` (K, 3) seen from ``eye``, R sin(the view's
-        elevation); positive where the view sees the rim's outer face."""
+        rim of radius ``radius_m`` about ``points`` (..., K, 3) seen from ``eye`` (all three
+        broadcast), R sin(the view's elevation); positive where the view sees the rim's outer
+        face."""
         rays = points - eye
-        sine = np.einsum('kc,kc->k', axes, rays) / np.linalg.norm(rays, axis=1)
-        return radius_m * self.rig.left.fx / rays[:, 2] * sine
+        sine = (rays * axes).sum(-1) / np.linalg.norm(rays, axis=-1)
+        return radius_m * self.rig.left.fx / rays[..., 2] * sine
 
-    def _end_fit(self, blob: Blob, camera: PinholeCamera, eye: Array, end: Array,
-                 radius_m: float) -> tuple[tuple[float, float, float, float], Array, float] | None:
-        """The fit (:func:`_fit_end`) of the raw ``blob``'s end nearest the end point ``end``
-        (left rectified frame) of a rim of radius ``radius_m``, its outward image direction and
-        the rim's radius (px); None when it does not fit (occluded, cut, merged)."""
-        # the end point in the raw view: through the view's rectified frame and R
-        point = (end - eye) @ camera.R  # rectified -> optical frame (R^T applied)
-        if point[2] <= 0.0:
-            return None
-        offset = camera.project_raw(point[None])[0] - blob.centroid
-        outward = blob.axis if float(offset @ blob.axis) >= 0.0 else -blob.axis
-        radius_px = radius_m * camera.fx / float(point[2])
-        fit = _fit_end(blob.coverage, blob.coverage_origin, blob.centroid, outward,
-                       radius_px, float(offset @ outward) + 3.0 * radius_px + 6.0)
-        if fit is None or fit[3] > _MAX_RESIDUAL_PX:
-            return None
-        return fit, outward, radius_px
+    def _end_fits(self, blob: Blob, camera: PinholeCamera, eye: Array,
+                  ends: list[tuple[Array, float]]
+                  ) -> list[tuple[tuple[float, float, float, float], Array, float] | None]:
+        """Per end point (left rectified frame) and rim radius (m) of ``ends``: the fit
+        (:func:`_fit_end`) of the raw ``blob``'s end nearest that point, its outward image
+        direction and the rim's radius (px); None where it does not fit (occluded, cut,
+        merged)."""
+        # the end points in the raw view: through the view's rectified frame and R (R^T applied)
+        points = (np.array([end for end, _ in ends]) - eye) @ camera.R
+        pixels = camera.project_raw(points)
+        fits = []
+        for (_, radius_m), point, pixel in zip(ends, points, pixels, strict=True):
+            if point[2] <= 0.0:
+                fits.append(None)
+                continue
+            offset = pixel - blob.centroid
+            outward = blob.axis if float(offset @ blob.axis) >= 0.0 else -blob.axis
+            radius_px = radius_m * camera.fx / float(point[2])
+            fit = _fit_end(blob.coverage, blob.coverage_origin, blob.centroid, outward,
+                           radius_px, float(offset @ outward) + 3.0 * radius_px + 6.0)
+            fits.append(None if fit is None or fit[3] > _MAX_RESIDUAL_PX
+                        else (fit, outward, radius_px))
+        return fits
 
-    def _measured_tips(self, blob: Blob, camera: PinholeCamera, eye: Array, top: Array,
-                       outward: Array, bottom_fit: tuple[float, float, float, float]
-                       ) -> tuple[Array, Array] | None:
+    @staticmethod
+    def _measured_tips(blob: Blob, camera: PinholeCamera, outward: Array,
+                       bottom_fit: tuple[float, float, float, float],
+                       top_end: tuple[tuple[float, float, float, float], Array, float]
+                       ) -> tuple[Array, Array]:
         """The bottom and top tips (rectified px, from the rectified silhouette centroid) of the
-        raw ``blob`` whose bottom end fitted ``bottom_fit`` along ``outward``, the top end
-        nearest the point ``top``; None when the top end does not fit."""
-        end = self._end_fit(blob, camera, eye, top, self._top_radius)
-        if end is None:
-            return None
-        top_fit, inward, _ = end
+        raw ``blob`` whose bottom end fitted ``bottom_fit`` along ``outward`` and whose top end
+        is ``top_end`` (:meth:`_end_fits`)."""
+        top_fit, inward, _ = top_end
         raw = np.vstack([blob.centroid, blob.centroid + (bottom_fit[0] + bottom_fit[1]) * outward,
                          blob.centroid + (top_fit[0] + top_fit[1]) * inward])
         rectified = rectify_points(camera, raw)
@@ -452,28 +479,28 @@ class BottleEnds:
         bottom, towards the top) for the reference point ``centre`` and each candidate axis
         (K, 3) of the rising ``elevations`` (module docstring); the silhouette centroid is
         predicted at the candidates ``nodes`` and interpolated between."""
-        coarse = nodes
-        offsets = self._silhouette.offsets(centre, axes[coarse])  # (views, coarse, 2)
-        # (nodes, rings, points, 3)
-        rims = self.model.rim_points(centre, axes[coarse], _TIP_RIM_POINTS)
-        ends = ((centre - self._below_reference * axes, self._bottom_radius, rims[:, 0]),
-                (centre + self._above_reference * axes, self._top_radius, rims[:, -1]))
-        predicted = []
-        for view, (camera, eye, view_directions) in enumerate(zip(
-                (self.rig.left, self.rig.right), self._eyes, directions, strict=True)):
-            centroid = np.column_stack([
-                np.interp(elevations, elevations[coarse], offsets[view, :, c])
-                for c in range(2)]) + camera.project_rectified(centre[None])
-            for direction, (points, radius_m, rim) in zip(view_directions, ends, strict=True):
-                # the end point's projection plus the rim's semi-axis e, for every candidate,
-                # and what the rim's support adds to that (its perspective, smooth in the
-                # elevation: only at the nodes, interpolated)
-                reach = (camera.project_rectified(points) @ direction
-                         + np.abs(self._rim_semi_axes(axes, points, eye, radius_m)))
-                perspective = _support(camera, rim, direction) - reach[coarse]
-                predicted.append(reach + np.interp(elevations, elevations[coarse], perspective)
-                                 - centroid @ direction)
-        return np.stack(predicted)
+        offsets = self._silhouette.offsets(centre, axes[nodes])  # (views, nodes, 2)
+        rims = self.model.rim_points(centre, axes[nodes], _TIP_RIM_POINTS)[:, [0, -1]]
+        ends = np.stack([centre - self._below_reference * axes,
+                         centre + self._above_reference * axes])  # (ends, K, 3)
+        d = np.array(directions, float)  # (views, ends, 2)
+        weights = _interpolation(elevations, nodes)  # (K, nodes)
+        count = ends.shape[1]
+        # both views' pixels of the end points, the rims and the centre in one projection
+        pixels = self.rig.rectified_pixels(np.concatenate(
+            [ends.reshape(-1, 3), rims.reshape(-1, 3), centre[None]]))
+        end_px = pixels[:, :2 * count].reshape(2, 2, count, 2)
+        rim_px = pixels[:, 2 * count:-1].reshape(2, *rims.shape[:3], 2)  # (v, nodes, ends, P)
+        # the end point's projection plus the rim's semi-axis e, for every candidate
+        reach = np.einsum('vekc,vec->vek', end_px, d) + np.abs(self._rim_semi_axes(
+            axes, ends[None], np.stack(self._eyes)[:, None, None],
+            np.array([[self._bottom_radius], [self._top_radius]])))
+        # what the rim's support adds to that (its perspective, smooth in the elevation: only
+        # at the nodes, interpolated)
+        support = _support(np.einsum('vnepc,vec->venp', rim_px, d))
+        perspective = (support - reach[..., nodes]) @ weights.T
+        centroid = weights @ offsets + pixels[:, -1][:, None]  # (views, K, 2)
+        return (reach + perspective - np.einsum('vkc,vec->vek', centroid, d)).reshape(4, count)
 
     def _tip_cost(self, centre: Array, axes: Array, tips: list[tuple[Array, Array]],
                   elevations: Array = _ELEVATIONS, nodes: Array = _TIP_CENTROID_NODES

@@ -136,13 +136,7 @@ class BottlePrior:
     def rim_pixels(self, centre: Array, axes: Array) -> Array:
         """Rectified pixels (2 views, K, n rings, P, 2) of the profile rings' rim circles for
         each candidate unit axis (K, 3) (bottom to top, left rectified frame)."""
-        left = self.rig.left
-        points = self.model.rim_points(centre, axes, _RIM_POINTS)  # (K, n, P, 3)
-        inverse_z = 1.0 / np.maximum(points[..., 2], 1e-6)
-        u_left = left.fx * points[..., 0] * inverse_z + left.cx
-        v = left.fy * points[..., 1] * inverse_z + left.cy
-        u_right = u_left - (left.fx * self.rig.baseline) * inverse_z
-        return np.stack([np.stack([u_left, v], axis=-1), np.stack([u_right, v], axis=-1)])
+        return self.rig.rectified_pixels(self.model.rim_points(centre, axes, _RIM_POINTS))
 
     def offsets(self, centre: Array, axes: Array) -> Array:
         """Per view (left, right) and candidate unit axis (K, 3) (bottom to top, left rectified

@@ -321,6 +321,19 @@ class StereoRig:
         pr = transform_points(invert_transform(T_world_right), p)
         return self.left.project_raw(pl), self.right.project_raw(pr), pl[:, 2], pr[:, 2]
 
+    def rectified_pixels(self, points_rectified: Array) -> Array:
+        """Rectified pixels (2, ..., 2) in the left and the right view of points (..., 3) in the
+        left rectified frame: the two views share a row and differ by the disparity fx B / z.
+        For model points in front of the cameras (a depth below 1 um counts as 1 um; no NaN
+        test: the candidates of a fit, many small arrays per frame)."""
+        left = self.left
+        inverse_z = 1.0 / np.maximum(points_rectified[..., 2], 1e-6)
+        out = np.empty((2, *points_rectified.shape[:-1], 2))
+        out[0, ..., 0] = left.fx * points_rectified[..., 0] * inverse_z + left.cx
+        out[:, ..., 1] = left.fy * points_rectified[..., 1] * inverse_z + left.cy
+        out[1, ..., 0] = out[0, ..., 0] - (left.fx * self.baseline) * inverse_z
+        return out
+
     def disparity_to_depth(self, disparity: ArrayLike) -> Array:
         """Depth Z (m) of rectified disparities d = u_left - u_right: Z = fx * B / d."""
         d = np.asarray(disparity, dtype=float)
