@@ -46,7 +46,6 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import cv2
 import numpy as np
@@ -98,63 +97,88 @@ def linear_coverages(
     shade_max: float = 1.3, shade_residual: float = 0.03, background_samples: bool = True,
 ) -> list[NDArray[np.float32]]:
     """:func:`linear_coverage` of each (``image_bgr``, ``weights``) of ``regions`` (e.g. the
-    blobs of one view), the same coverages as one call each: the box sums are taken per
-    region, and the per-pixel arithmetic runs once over all regions' band pixels (a blob's band
-    is a few hundred pixels, so one pass per blob would cost numpy's per-call overhead
-    several times over)."""
-    size = (2 * window_px + 1, 2 * window_px + 1)
+    blobs of one view), the same coverages as one call each, in one pass: the regions are laid
+    one below the other on a canvas, far enough apart that no filter reaches from one into the
+    next, and every filter and every per-pixel step runs once over the canvas (a blob's box is a
+    few thousand pixels, so one pass per blob would cost numpy's and OpenCV's per-call overhead
+    several times over). Pixels of the canvas outside every region count as outside the image:
+    the core is not eroded from there, nothing there is background."""
+    gap = max(band_px, window_px, int(np.abs(_SAMPLE_OFFSETS).max()))
+    heights = [w.shape[0] for _, w in regions]
+    width = max(w.shape[1] for _, w in regions)
+    rows = np.cumsum([0] + [h + gap for h in heights])
+    image = np.zeros((int(rows[-1]) - gap, width, 3), np.uint8)
+    weights = np.zeros(image.shape[:2], np.float32)
+    outside = np.ones(image.shape[:2], np.uint8)
+    for (region_image, region_weights), top in zip(regions, rows, strict=False):
+        h, w = region_weights.shape
+        image[top:top + h, :w] = region_image
+        weights[top:top + h, :w] = region_weights
+        outside[top:top + h, :w] = 0
+    core = (weights >= 0.5).view(np.uint8)
     k = _kernel(band_px)
-    parts: list[_Band] = []
-    out: list[NDArray[np.float32]] = []
-    for image_bgr, weights in regions:
-        core = (weights >= 0.5).view(np.uint8)
-        inner = cv2.erode(core, k)
-        outer = cv2.dilate(core, k)
-        band = np.flatnonzero(outer - inner)  # neither core nor background (flat indices: fast)
-        if band.size == 0:
-            out.append(weights)
-            continue
-        outer ^= 1  # now the background
-        # box sums of [colour, 255] over the core's and the background's pixels, per band pixel
-        bgra = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2BGRA)
-        core_sums, background_sums = (
-            np.take(cv2.boxFilter(cv2.bitwise_and(bgra, bgra, mask=mask), cv2.CV_32F, size,
-                                  normalize=False, borderType=cv2.BORDER_CONSTANT
-                                  ).reshape(-1, 4), band, axis=0)
-            for mask in (inner, outer))
-        luma_sums = None
-        if background_samples:
-            # only where the background varies within the window can a single pixel of it
-            # explain an edge colour better than its mean: luma variance of the background
-            luma = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2GRAY)
-            luma = cv2.bitwise_and(luma, luma, mask=outer)
-            luma_sums = [np.take(f(luma, cv2.CV_32F, size, normalize=False,
-                                   borderType=cv2.BORDER_CONSTANT), band)
-                         for f in (cv2.boxFilter, cv2.sqrBoxFilter)]
-        parts.append(_Band(len(out), band, inner, outer, image_bgr, core_sums,
-                           background_sums, luma_sums, np.take(weights, band)))
-        out.append(inner)
-    if not parts:
-        return out
-    # all regions' band pixels at once, channel-major (4, n) in float32 (the coverage's own
-    # precision), which numpy vectorises far better than (n, 3) rows
-    core_sums = np.concatenate([p.core_sums for p in parts]).T.copy()
-    background_sums = np.concatenate([p.background_sums for p in parts]).T.copy()
-    colour = np.concatenate([np.take(p.image.reshape(-1, 3), p.band, axis=0)
-                             for p in parts]).T.copy()
+    inside = outside ^ 1
+    inner = cv2.erode(core | outside, k)  # as beyond an image's border: no erosion from there
+    inner &= inside
+    outer = cv2.dilate(core, k)
+    outer &= inside
+    band = np.flatnonzero(outer - inner)  # neither core nor background (flat indices: fast)
+    # the background: neither core, band nor outside any region
+    outer ^= 1
+    outer ^= outside
+    if band.size:
+        values = _matted(image, inner, outer, band, np.take(weights, band), window_px,
+                         chroma_weight, shade_min, shade_max, shade_residual,
+                         background_samples)
+        coverage = inner.astype(np.float32)
+        np.put(coverage, band, values)
+        counts = np.bincount(np.searchsorted(rows, band // width, side='right') - 1,
+                             minlength=len(regions))
+    else:
+        coverage, counts = inner, np.zeros(len(regions), int)
+    # a region without band pixels (no core) keeps its soft membership
+    return [coverage[top:top + w.shape[0], :w.shape[1]] if count else w
+            for (_, w), top, count in zip(regions, rows, counts, strict=False)]
+
+
+def _matted(image_bgr: NDArray[np.uint8], inner: NDArray[np.uint8],
+            background: NDArray[np.uint8], band: NDArray[np.intp], soft: NDArray[np.float32],
+            window_px: int, chroma_weight: float, shade_min: float, shade_max: float,
+            shade_residual: float, background_samples: bool) -> NDArray[np.float32]:
+    """The coverage of the ``band`` pixels (flat indices) of ``image_bgr`` between the core
+    ``inner`` and the ``background`` (masks), their soft membership ``soft`` where they cannot
+    be matted (:func:`linear_coverage`)."""
+    # box sums of [colour, 255] over the core's and the background's pixels, per band pixel;
+    # the arithmetic below runs channel-major (4, n) in float32 (the coverage's own precision),
+    # which numpy vectorises far better than (n, 3) rows
+    bgra = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2BGRA)
+    size = (2 * window_px + 1, 2 * window_px + 1)
+    core_sums, background_sums = (
+        np.ascontiguousarray(np.take(
+            cv2.boxFilter(cv2.bitwise_and(bgra, bgra, mask=mask), cv2.CV_32F, size,
+                          normalize=False, borderType=cv2.BORDER_CONSTANT).reshape(-1, 4),
+            band, axis=0).T)
+        for mask in (inner, background))
     # the colours scaled by 1/255 (the count channel sums 255 per pixel)
     F = core_sums[:3] / np.maximum(core_sums[3], 1e-3)
     B = background_sums[:3] / np.maximum(background_sums[3], 1e-3)
     d = F - B
     d_weighted = _metric32(chroma_weight) @ d
+    colour = np.ascontiguousarray(np.take(image_bgr.reshape(-1, 3), band, axis=0).T)
     colour_minus_B = colour * np.float32(1.0 / 255.0) - B
     projection = (colour_minus_B * d_weighted).sum(0)
     alpha = projection / np.maximum((d * d_weighted).sum(0), 1e-12)
     if background_samples:
-        sums = [np.concatenate([p.luma_sums[i] for p in parts]) for i in (0, 1)]
+        # only where the background varies within the window can a single pixel of it
+        # explain an edge colour better than its mean: luma variance of the background pixels
+        luma = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2GRAY)
+        luma = cv2.bitwise_and(luma, luma, mask=background)
+        sums = [np.take(f(luma, cv2.CV_32F, size, normalize=False,
+                          borderType=cv2.BORDER_CONSTANT), band)
+                for f in (cv2.boxFilter, cv2.sqrBoxFilter)]
         count = np.maximum(background_sums[3] * np.float32(1.0 / 255.0), np.float32(1.0))
         varied = sums[1] / count - (sums[0] / count) ** 2 > _SAMPLE_LUMA_STD ** 2
-        sampled = _sampled_background(parts, colour, F, B, varied)
+        sampled = _sampled_background(image_bgr, background, band, colour, F, B, varied)
         if sampled is not None:
             # those pixels matted again against their sampled background
             changed, B_changed = sampled
@@ -177,32 +201,7 @@ def linear_coverages(
                                   B[:, off_line], chroma_weight, shade_min, shade_max)
     usable = ((np.minimum(core_sums[3], background_sums[3]) > 127.5)
               & ((d * d).sum(0) >= _MIN_CONTRAST2))
-    values = np.where(usable, np.clip(alpha, 0.0, 1.0),
-                      np.concatenate([p.weights for p in parts]))
-    first = 0
-    for p in parts:
-        coverage = p.inner.astype(np.float32)
-        np.put(coverage, p.band, values[first:first + p.band.size])
-        first += p.band.size
-        out[p.index] = coverage
-    return out
-
-
-@dataclass
-class _Band:
-    """One region's edge band for :func:`linear_coverages`: its index among the regions, band
-    pixels (flat ROI indices), core and background masks, pixels, box sums (n, 4) and luma box
-    sums (or None), and the soft membership there."""
-
-    index: int
-    band: NDArray[np.intp]
-    inner: NDArray[np.uint8]
-    outer: NDArray[np.uint8]
-    image: NDArray[np.uint8]
-    core_sums: NDArray[np.float32]
-    background_sums: NDArray[np.float32]
-    luma_sums: list[NDArray[np.float32]] | None
-    weights: NDArray[np.float32]
+    return np.where(usable, np.clip(alpha, 0.0, 1.0), soft)
 
 
 def _shaded_alpha(alpha: NDArray[np.float32], off_line: NDArray[np.intp],
@@ -248,16 +247,17 @@ def _shaded_alpha(alpha: NDArray[np.float32], off_line: NDArray[np.intp],
 
 
 def _sampled_background(
-    parts: Sequence[_Band], colour: NDArray[np.float32], F: NDArray[np.float32],
-    B: NDArray[np.float32], varied: NDArray[np.bool_],
+    image_bgr: NDArray[np.uint8], background: NDArray[np.uint8], band: NDArray[np.intp],
+    colour: NDArray[np.float32], F: NDArray[np.float32], B: NDArray[np.float32],
+    varied: NDArray[np.bool_],
 ) -> tuple[NDArray[np.intp], NDArray[np.float32]] | None:
-    """For the band pixels of ``parts`` (in their order; colour (3, n), 8-bit; object and mean
+    """For the ``band`` pixels (flat indices; colour (3, n), 8-bit; object and mean
     background ``F``, ``B`` (3, n), colours / 255) whose background ``varied`` and whose colour
-    lies more than ``_SAMPLE_RESIDUAL`` from the segment B-F: the single background pixel of
-    its region 2 or 3 px away in one of 8 directions whose segment to F passes nearest the
-    colour, where nearer than the mean's. Distances in Y, Cb, Cr weighed alike: which
-    background lies behind an edge pixel is a question of hue as much as of luma. Returns
-    (indices into the band pixels, their backgrounds (3, m)) or None."""
+    lies more than ``_SAMPLE_RESIDUAL`` from the segment B-F: the single ``background`` pixel 2
+    or 3 px away in one of 8 directions whose segment to F passes nearest the colour, where
+    nearer than the mean's. Distances in Y, Cb, Cr weighed alike: which background lies behind
+    an edge pixel is a question of hue as much as of luma. Returns (indices into ``band``, their
+    backgrounds (3, m)) or None."""
     candidates = np.flatnonzero(varied)
     if candidates.size == 0:
         return None
@@ -270,26 +270,15 @@ def _sampled_background(
         return None
     suspect = candidates[off]
     c, f, residual = c[:, off], f[:, off], residual[off]
-    # each suspect's region: its size and where its pixels start in the regions' pixels laid
-    # end to end
-    ends = np.cumsum([p.band.size for p in parts])
-    region = np.searchsorted(ends, suspect, side='right')
-    heights = np.array([p.outer.shape[0] for p in parts])[region]
-    widths = np.array([p.outer.shape[1] for p in parts])[region]
-    starts = np.cumsum([0] + [p.outer.size for p in parts])[region]
-    flat = np.concatenate([p.band for p in parts])[suspect]
-    ys, xs = flat // widths, flat % widths
+    h, w = background.shape
+    ys, xs = np.divmod(band[suspect], w)
     y = ys[None] + _SAMPLE_OFFSETS[:, :1]
     x = xs[None] + _SAMPLE_OFFSETS[:, 1:]
-    inside = (y >= 0) & (y < heights) & (x >= 0) & (x < widths)
-    index = np.where(inside, starts + y * widths + x, 0)
-    background = (parts[0].outer.ravel() if len(parts) == 1
-                  else np.concatenate([p.outer.ravel() for p in parts]))
-    pixels = (parts[0].image.reshape(-1, 3) if len(parts) == 1
-              else np.concatenate([p.image.reshape(-1, 3) for p in parts]))
-    valid = inside & (np.take(background, index) > 0)
+    inside = (y >= 0) & (y < h) & (x >= 0) & (x < w)
+    index = np.where(inside, y * w + x, 0)
+    valid = inside & (np.take(background.ravel(), index) > 0)
     # candidate backgrounds, colours / 255, (K, m, 3) and in the metric's root space (3, K, m)
-    samples = np.take(pixels, index, axis=0).astype(np.float32)
+    samples = np.take(image_bgr.reshape(-1, 3), index, axis=0).astype(np.float32)
     samples *= np.float32(1.0 / 255.0)
     rooted = np.moveaxis(samples @ root.T, -1, 0)
     sample_residual = _line_residual2(c[:, None], f[:, None], rooted)
