@@ -267,14 +267,20 @@ def test_background_samples_leave_an_edge_over_a_plain_wall() -> None:
 
 
 def test_regions_matted_together_are_matted_as_alone() -> None:
-    # the segmenter mats all blobs of a view in one call: the regions' pixels laid end to end
-    # must not mix (a stroke behind an edge sampled in the third region, whose pixels start
-    # after two others of other sizes; a region without band in between)
-    disc, _ = _disc_over_two_backgrounds((31.3, 30.6), 14.2, (200, 200, 200), (150, 60, 140))
+    # the segmenter mats all blobs of a view in one call, on one canvas: the regions must not
+    # mix (a stroke behind an edge sampled in the third region, after two others of other
+    # sizes; a region without band; discs cut by their region's border on every side, whose
+    # cores must not be eroded from beyond it)
+    disc, truth = _disc_over_two_backgrounds((31.3, 30.6), 14.2, (200, 200, 200),
+                                             (150, 60, 140))
+    # a paler inside (membership 0.5-1): a core eroded from beyond the border would show
+    pale = disc.copy()
+    pale[truth > 0.99] = (100, 170, 105)
     bar, _ = _bar_across_a_stroke(20.3, (30.4, 33.4))
     face, _ = _bar_with_a_face(30.6, 0.8, 0.45, (190.0, 190.0, 190.0))
     plain = np.full((10, 12, 3), 90, np.uint8)
-    images = [disc, face[3:, 5:], np.ascontiguousarray(bar[:, 2:70]), plain, bar]
+    images = [disc, face[3:, 5:], np.ascontiguousarray(bar[:, 2:70]), plain, pale[25:, :40],
+              pale[:38, 20:], bar]
     softs = [soft_membership(cv2.cvtColor(np.ascontiguousarray(i), cv2.COLOR_BGR2HSV),
                              GREEN_HSV, 15.0, 20.0) for i in images]
     alone = [linear_coverage(i, s) for i, s in zip(images, softs, strict=True)]
