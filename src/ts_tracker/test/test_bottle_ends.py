@@ -332,3 +332,45 @@ def test_the_support_of_a_projected_rim_is_its_farthest_point() -> None:
     sampled = (camera.project_rectified(coarse.reshape(-1, 3)) @ direction).reshape(3, -1)
     assert np.allclose(_support(sampled), exact, atol=2e-3)
     assert np.all(exact - sampled.max(1) > -1e-9)  # the parabola only ever adds
+
+
+def test_the_prior_takes_the_offsets_at_the_axis_the_tips_refined(monkeypatch) -> None:
+    """A standing bottle: once the tips have refined its elevation (to the planes' error, a
+    degree or two), the bottle prior's centroid offsets are taken at the refined axis, not
+    averaged over the prior's default (``axis_elevation_std_deg``, 8 deg)."""
+    from ts_tracker.bottle_prior import BottlePrior
+    from ts_tracker.head_kinematics import DEFAULT_GEOMETRY, camera_poses
+    from ts_tracker.stereo import rectify_blobs
+
+    objects = tuple(replace(o, shape='bottle', size_m=(0.065, 0.065, 0.2), profile=_POUR_PROFILE)
+                    if o.name == 'red' else o for o in DEFAULT_OBJECTS)
+    tracker = StereoTracker(StereoRig.default(), TrackerConfig(
+        objects=objects, segmentation=SegmentationConfig(edge_ramp=15.0, hue_ramp=20.0,
+                                                         linear_edges=True)))
+    tilt = 0.3
+    left, right = _bottle_views(tracker, 'red', np.array([0.1, 0.05, 0.85]),
+                                np.array([0.0, 0.0, 1.0]), tilt)
+    blobs = [tracker._segmenter.detect(view).blobs['red'] for view in (left, right)]
+    rectified = [rectify_blobs(camera, found)
+                 for camera, found in zip((tracker.rig.left, tracker.rig.right), blobs,
+                                          strict=True)]
+    seen = []
+    correct = BottlePrior.correct
+
+    def spy(self, *args, **kwargs):
+        seen.append(kwargs.get('elevation_std'))
+        return correct(self, *args, **kwargs)
+
+    monkeypatch.setattr(BottlePrior, 'correct', spy)
+    T = camera_poses(0.0, tilt, DEFAULT_GEOMETRY)['camera_left']
+    up = (T[:3, :3] @ tracker.rig.left.R.T)[2]
+    matcher = tracker._matcher
+    assert matcher.match(*rectified, 2.0, tracker._priors['red'], up,
+                         tracker._bottle_ends['red']) is not None
+    assert seen == [0.0]
+    # with the tips off the prior's default stands
+    seen.clear()
+    off = replace(matcher.config, end_tip_axis_std_deg=0.0)
+    monkeypatch.setattr(matcher, 'config', off)
+    matcher.match(*rectified, 2.0, tracker._priors['red'], up, tracker._bottle_ends['red'])
+    assert seen == [None]

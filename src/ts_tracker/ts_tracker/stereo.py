@@ -245,11 +245,16 @@ class StereoMatcher:
                     upwards = refined.axis
                     elevation_std = math.radians(self.config.end_ellipse_elevation_std_deg)
             elif ends is not None and self.config.end_tip_axis_std_deg > 0.0:
-                tilted = ends.refine_with_tips(rl.blob, rr.blob, upwards, position,
-                                               self._plane_elevation_std(rl, rr))
+                plane_std = self._plane_elevation_std(rl, rr)
+                tilted = ends.refine_with_tips(rl.blob, rr.blob, upwards, position, plane_std)
                 if tilted is not None:
                     axis = tilted.axis if float(tilted.axis @ axis) >= 0.0 else -tilted.axis
                     upwards = tilted.axis
+                    # the tips refine an elevation known to the planes' error (1-3 deg), over
+                    # which the prior's offsets hardly change: taken at the refined axis, not
+                    # averaged over the prior's wide default (on the twenty pour bags averaged
+                    # over the planes' error the RMSE came out within 0.01 mm of this)
+                    elevation_std = 0.0
             position = prior.correct(rl.centroid, rr.centroid, upwards, position,
                                      elevation_std=elevation_std)
             if refined is not None and refined.depth_m is not None:
