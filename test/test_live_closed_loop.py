@@ -90,7 +90,11 @@ def test_live_closed_loop_follows_the_shaken_object_and_selects_as_the_bag_run(r
                         '-p', f'n_demonstrations:={N_DEMOS}', '-p', 'real_time_factor:=0.5',
                         '-p', 'publish_compressed:=false', '-p', 'loop:=false',
                         '-p', 'initial_pan:=-0.35')
-        ros_graph.wait_log('sim', 'scene_sim ready', timeout=30)
+        # the probe spins while the sim starts: its first head states are not left to
+        # overflow the subscription's queue
+        sim = ros_graph.processes['sim']
+        spin(30.0, until=lambda: 'scene_sim ready' in sim.log() or not sim.alive())
+        ros_graph.wait_log('sim', 'scene_sim ready', timeout=1)
         # the scenario ends with index -1 after the last demonstration
         spin(90.0, until=lambda: len([v for _, v in index if v >= 0]) >= N_DEMOS
              and index[-1][1] < 0)
@@ -126,7 +130,12 @@ def test_live_closed_loop_follows_the_shaken_object_and_selects_as_the_bag_run(r
     print(f'salient objects {names}; gaze error median {np.median(errors_deg):.2f} deg, '
           f'90 % {np.percentile(errors_deg, 90):.2f} deg; pan {start_pan:.2f} .. '
           f'{pans.min():.2f}/{pans.max():.2f}')
-    assert abs(start_pan + 0.35) < 0.05  # it started looking away
+    # it started looking away (initial_pan -0.35) and turned to the objects; the probe's first
+    # head state can come some time after the sim's first (discovery of a best-effort publisher
+    # started after the probe), when the head is already turning at up to 1.2 rad/s (CI of
+    # 2026-12-22, before the probe spun while the sim started: first sample at -0.27)
+    assert -0.36 < start_pan < -0.2
+    assert pans.max() > start_pan + 0.3
     assert len(errors_deg) > 50
     assert np.median(errors_deg) < 2.0
     assert np.percentile(errors_deg, 90) < 5.0
