@@ -90,8 +90,8 @@ def test_live_closed_loop_follows_the_shaken_object_and_selects_as_the_bag_run(r
                         '-p', f'n_demonstrations:={N_DEMOS}', '-p', 'real_time_factor:=0.5',
                         '-p', 'publish_compressed:=false', '-p', 'loop:=false',
                         '-p', 'initial_pan:=-0.35')
-        # the probe spins while the sim starts: its first head states are not left to
-        # overflow the subscription's queue
+        # the probe spins while the sim starts: its first head states are not left waiting in
+        # the subscription's queue, which could overflow
         sim = ros_graph.processes['sim']
         spin(30.0, until=lambda: 'scene_sim ready' in sim.log() or not sim.alive())
         ros_graph.wait_log('sim', 'scene_sim ready', timeout=1)
