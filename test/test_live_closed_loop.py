@@ -130,11 +130,12 @@ def test_live_closed_loop_follows_the_shaken_object_and_selects_as_the_bag_run(r
     print(f'salient objects {names}; gaze error median {np.median(errors_deg):.2f} deg, '
           f'90 % {np.percentile(errors_deg, 90):.2f} deg; pan {start_pan:.2f} .. '
           f'{pans.min():.2f}/{pans.max():.2f}')
-    # it started looking away (initial_pan -0.35) and turned to the objects; the probe's first
-    # head state can come some time after the sim's first (discovery of a best-effort publisher
-    # started after the probe), when the head is already turning at up to 1.2 rad/s (CI of
-    # 2026-12-22, before the probe spun while the sim started: first sample at -0.27)
-    assert -0.36 < start_pan < -0.2
+    # it started looking away (initial_pan -0.35, left of every object) and turned to the
+    # objects; the probe's first head state can come some time after the sim's first
+    # (discovery of a best-effort publisher started after the probe), when the head is already
+    # turning at up to 1.2 rad/s (CI of 2026-12-22: first samples at -0.27), so the first
+    # sample is only required to be left of the scene's middle and short of the turn
+    assert -0.36 < start_pan < 0.0
     assert pans.max() > start_pan + 0.3
     assert len(errors_deg) > 50
     assert np.median(errors_deg) < 2.0
