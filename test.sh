@@ -10,7 +10,7 @@ cd "$root"
 source "$root/src/ts_bringup/launch/env.sh"
 "$root/.venv/bin/ruff" check --quiet src test bench
 set +e
-"$root/.venv/bin/python" -m pytest -q -rfER "$@"  # R: name any rerun test in the summary
+"$root/.venv/bin/python" -m pytest -q -rfER --rerun-show-tracebacks "$@"  # R: name any rerun test (with why it failed first) in the summary
 rc=$?
 set -e
 if [ "$rc" -eq 5 ]; then

@@ -105,9 +105,13 @@ def test_live_closed_loop_follows_the_shaken_object_and_selects_as_the_bag_run(r
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
 
-    assert f'from {N_DEMOS} demonstrations' in ros_graph.processes['selector'].log()
-    assert 'selection' in got
-    assert selection_from_message(got['selection']) == _expected()
+    # the messages say what the graph had done, since a failed first attempt is rerun
+    seen = (f'demonstration indices {[v for _, v in index]}, {len(heads)} head states, '
+            f'{len(truth)} ground truths, {len(saliency)} saliency messages; sim alive '
+            f'{sim.alive()}; selector log ends {ros_graph.processes["selector"].log()[-300:]!r}')
+    assert f'from {N_DEMOS} demonstrations' in ros_graph.processes['selector'].log(), seen
+    assert 'selection' in got, seen
+    assert selection_from_message(got['selection']) == _expected(), seen
     ros_graph.wait_log('reproduction', 'reproduced:', timeout=60)
 
     # the head followed the shaken object: per demonstration, the gaze error towards the object
@@ -115,7 +119,7 @@ def test_live_closed_loop_follows_the_shaken_object_and_selects_as_the_bag_run(r
     head_t = np.array([t for t, _, _ in heads])
     sal_t = np.array([t for t, _ in saliency])
     names = sorted({n for _, n in saliency if n})
-    assert names, 'the tracker never called an object salient'
+    assert names, f'the tracker never called an object salient ({len(saliency)} messages)'
     errors_deg = []
     for t, obs in truth:
         k = int(np.searchsorted(sal_t, t, side='right')) - 1
@@ -127,16 +131,18 @@ def test_live_closed_loop_follows_the_shaken_object_and_selects_as_the_bag_run(r
         errors_deg.append(math.degrees(gaze_error(obs[current][0], pan, tilt)))
     start_pan = heads[0][1]
     pans = np.array([p for _, p, _ in heads])
-    print(f'salient objects {names}; gaze error median {np.median(errors_deg):.2f} deg, '
-          f'90 % {np.percentile(errors_deg, 90):.2f} deg; pan {start_pan:.2f} .. '
-          f'{pans.min():.2f}/{pans.max():.2f}')
     # it started looking away (initial_pan -0.35, left of every object) and turned to the
     # objects; the probe's first head state can come some time after the sim's first
     # (discovery of a best-effort publisher started after the probe), when the head is already
     # turning at up to 1.2 rad/s (CI of 2026-12-22: first samples at -0.27), so the first
     # sample is only required to be left of the scene's middle and short of the turn
-    assert -0.36 < start_pan < 0.0
-    assert pans.max() > start_pan + 0.3
-    assert len(errors_deg) > 50
-    assert np.median(errors_deg) < 2.0
-    assert np.percentile(errors_deg, 90) < 5.0
+    gaze = (f'salient {names}, start pan {start_pan:.3f}, pan {pans.min():.3f}..'
+            f'{pans.max():.3f}, {len(errors_deg)} gaze errors, median '
+            f'{np.median(errors_deg) if errors_deg else float("nan"):.2f} deg, 90 % '
+            f'{np.percentile(errors_deg, 90) if errors_deg else float("nan"):.2f} deg')
+    print(gaze)
+    assert -0.36 < start_pan < 0.0, gaze
+    assert pans.max() > start_pan + 0.3, gaze
+    assert len(errors_deg) > 50, gaze
+    assert np.median(errors_deg) < 2.0, gaze
+    assert np.percentile(errors_deg, 90) < 5.0, gaze
