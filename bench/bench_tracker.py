@@ -4,6 +4,7 @@
     .venv/bin/python bench/bench_tracker.py --ab /tmp/trk_old/src/ts_tracker [--rounds 3]
     .venv/bin/python bench/bench_tracker.py --bags bags/pour:src/ts_tracker/config/objects/pour.yaml
     .venv/bin/python bench/bench_tracker.py --switch segmentation.matting_background_samples
+    .venv/bin/python bench/bench_tracker.py --calls [--pairs 100] [--configs ...]
 
 1. Core: median and 95th percentile time of ``StereoTracker.process`` on one 640x480 stereo
    pair with 4 objects (red box, green cylinder, blue bottle, yellow box) rendered by ts_sim's
@@ -31,6 +32,8 @@
    only in that boolean parameter (e.g. ``segmentation.matting_background_samples``) track the
    benchmark pair in alternating blocks of 20 (``--rounds`` x ``--pairs`` pairs each); prints
    both CPU medians and their ratio.
+6. ``--calls``: no timing; the Python-level function calls per pair of each configuration
+   (cProfile's count): the measure of how much of a pair is interpreter and per-call overhead.
 """
 
 from __future__ import annotations
@@ -337,6 +340,32 @@ def bench_bags(specs: list[str]) -> None:
         tracker_module.StereoTracker.process = process
 
 
+def bench_calls(pairs: int, configs: list[str]) -> None:
+    """``--calls``: Python-level function calls (cProfile's count, builtins and numpy's C
+    functions included) per ``StereoTracker.process`` on the benchmark pair, per configuration:
+    with every call costing a few microseconds of interpreter and numpy overhead, the count
+    says how much of a pair's time is overhead rather than arithmetic."""
+    import cProfile
+    import pstats
+
+    cv2.setNumThreads(1)
+    jpeg_left, jpeg_right, info = render_four_objects()
+    left = cv2.imdecode(jpeg_left, cv2.IMREAD_COLOR)
+    right = cv2.imdecode(jpeg_right, cv2.IMREAD_COLOR)
+    for name in configs:
+        tracker = StereoTracker(StereoRig.default(), tracker_config(name))
+        for _ in range(10):  # warm caches and the first-frame searches
+            tracker.process(0.0, left, right, info['pan'], info['tilt'])
+        profile = cProfile.Profile()
+        profile.enable()
+        for _ in range(pairs):
+            tracker.process(0.0, left, right, info['pan'], info['tilt'])
+        profile.disable()
+        stats = pstats.Stats(profile)
+        print(f'calls, {CONFIGS[name]}: {stats.total_calls / pairs:.0f} function calls per '
+              f'pair ({pairs} pairs)')
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--pairs', type=int, default=300)
@@ -353,11 +382,16 @@ def main() -> int:
     parser.add_argument('--bags', nargs='+', default=None, metavar='BAG[:PARAMS]',
                         help='time the core on these bags instead (with PARAMS if given)')
     parser.add_argument('--json', action='store_true', help='print only the figures as JSON')
+    parser.add_argument('--calls', action='store_true',
+                        help='count the function calls per pair (cProfile) instead of timing')
     parser.add_argument('--worker', choices=list(CONFIGS), default=None,
                         help='(used by --ab) track blocks of pairs read from stdin')
     args = parser.parse_args()
     if args.worker is not None:
         _worker(args.worker)
+        return 0
+    if args.calls:
+        bench_calls(args.pairs, args.configs)
         return 0
     if args.bags:
         bench_bags(args.bags)
