@@ -36,10 +36,19 @@ def test_leapfrog_end_to_end(ros_graph, tmp_path):
     (folder,) = _runs(results)
     assert not folder.name.endswith('.partial') and not (folder / 'PARTIAL').exists()
     summary = json.loads((folder / 'summary.json').read_text())
-    assert summary['selected'] == _expected_names(BAGS / 'leapfrog' / 'scenario.yaml')
+    # what the live graph did, for a failure that only a loaded machine shows (once in CI,
+    # 2026-12-22: A.3[salient] selected besides A.5, demonstration 0's salient object green)
+    logs = folder / 'logs'
+    seen = ' | '.join(
+        [line.split(']: ', 1)[-1] for line in (logs / 'pool.log').read_text().splitlines()
+         if 'closed:' in line or 'rejected' in line]
+        + [line.split(']: ', 1)[-1] for line in (logs / 'tracker.log').read_text().splitlines()
+           if '[WARN' in line and 'matches nothing' not in line][-5:]
+        + [f'scores {summary.get("scores")}', f'offline {summary.get("offline_check")}'])
+    assert summary['selected'] == _expected_names(BAGS / 'leapfrog' / 'scenario.yaml'), seen
     assert summary['status'] == 'complete', summary['problems']
     assert summary['wall_s'] > 0
-    assert summary['offline_check']['same_selection']
+    assert summary['offline_check']['same_selection'], seen
     assert summary['reproduction']['endpoint_error_m']['median'] < 0.01
     assert summary['reproduction']['joint_limit_violations'] == 0
     assert (folder / 'bag' / 'metadata.yaml').exists()

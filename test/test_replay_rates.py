@@ -110,10 +110,12 @@ def test_replay_faster_gives_the_same_selection_or_warns(ros_graph, offline_sele
     used = re.findall(r'from (\d+) demonstrations', ros_graph.processes['selector'].log())
     if not used or int(used[-1]) < 4:
         # beyond the limit only: the tracker skipped images (and said so), and the pool names
-        # the gap that made it reject a demonstration
+        # the gap that made it reject a demonstration: inside it, or at its start (the CI of
+        # 2026-12-22 10:30: 'first frame 1.43 s after its start boundary' at 5x)
         reasons = re.findall(r'demonstration \d+ rejected: (.*)', pool_log)
         assert skipped and reasons, pool_log
-        assert all('unseen for' in reason for reason in reasons), reasons
+        assert all('unseen for' in reason or 'after its start boundary' in reason
+                   for reason in reasons), reasons
     if tracked < PAIRS:  # no silent drops: the tracker names the images it skipped
         assert skipped and 'falls behind the image rate' in log, log
     if selection != offline_selection:  # beyond the limit: only with a warning

@@ -159,7 +159,8 @@ ts_stop_all &   # the nodes shut down while the report is written
 stopping=$!
 
 progress "writing the report"
-report_args=(--results "$work" --bag "$bag" --wall-start "$t_start" --placements "$placements")
+report_args=(--results "$work" --final-results "$results/$run" --bag "$bag" --wall-start "$t_start"
+             --placements "$placements")
 for p in "${problems[@]}"; do report_args+=(--problem "$p"); done
 report "${report_args[@]}"
 wait "$stopping" 2>/dev/null || true

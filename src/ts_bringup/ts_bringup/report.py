@@ -451,6 +451,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--placements', type=int, default=20,
                         help='random new scenes for the reproduction study (0: skip)')
     parser.add_argument('--debug', action='store_true', help='print tracebacks of failed steps')
+    parser.add_argument('--final-results', type=Path, default=None,
+                        help='where the caller moves the results folder when the report is '
+                             'written (the report path printed; default: --results)')
     args = parser.parse_args(argv)
     if not args.results.is_dir():
         parser.error(f'results folder {args.results} does not exist')
@@ -470,7 +473,7 @@ def main(argv: list[str] | None = None) -> int:
               f'{1e3 * rep["baseline_endpoint_error_m"]["median"]:.1f} mm)')
     for p in summary['problems']:
         print(f'not done: {p}')
-    print(f'report: {args.results / "report.md"}')
+    print(f'report: {(args.final_results or args.results) / "report.md"}')
     return 0
 
 

@@ -107,7 +107,7 @@ def resample(demo: RawDemonstration, config: ResampleConfig) -> ResampledDemonst
         raise DemonstrationRejected(
             demo.index, f'first frame {t[0] - demo.start_s:.2f} s after its start boundary '
             f'(> max_gap_s {config.max_gap_s} s): recorded from its middle on (a pool started '
-            'or restarted inside it)')
+            'or restarted inside it, or a producer skipped its first frames)')
     duration = float(t[-1] - t[0])
     if duration < config.min_duration_s:
         raise DemonstrationRejected(
