@@ -164,3 +164,27 @@ def test_a_re_placed_salient_object_drops_its_held_saliency() -> None:
     unmoved = run({'red': ((1, 0, 0.8), lambda t: shake(t, 0.2, 0.05)),
                    'green': ((1, 0.3, 0.8), green)}, 3.5)
     assert all(s == 'red' for t, s in unmoved if t > 1.0)
+
+
+# the pairs a live tracker kept of 45 frames at 15 Hz (x) and skipped (.), 40 % at random
+_SPARSE = '...xx.xx.xx.x.x.....x.xxx.xxxxxx.xx....xx.xx.'
+
+
+def test_a_shake_starting_in_a_sparse_history_is_no_re_placement() -> None:
+    # with skipped frames the history before the shake's first large step can be a few samples
+    # that came back near their start (the shake's sin^2 onset): the net displacement over the
+    # last 0.25 s reads as rest, but the step is no larger than the way the object already went,
+    # so the window must not restart (it did until 2026-12-22, and the object never became
+    # salient in this sampling)
+    estimator = SaliencyEstimator()
+    rng = np.random.default_rng(0)
+    salient_at = None
+    for k, kept in enumerate(_SPARSE):
+        t = k / 15.0
+        if kept != 'x':
+            continue
+        position = (np.array([1.0, 0.0, 0.8]) + shake(t, 1.0, 0.03, duration=0.8)
+                    + rng.normal(0.0, 0.001, 3))
+        if estimator.update(t, {'red': (position, Z)}).salient == 'red' and salient_at is None:
+            salient_at = t
+    assert salient_at is not None and salient_at - 1.0 <= 0.7

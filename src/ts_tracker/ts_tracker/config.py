@@ -100,8 +100,9 @@ _DESCRIPTIONS = {
     'saliency.max_speed_mps': 'a faster position jump restarts the window (re-placed object)',
     'saliency.rest_jump_m': 'a larger jump straight out of rest restarts the window',
     'saliency.rest_speed_mps': 'speed below which an object counts as at rest',
-    'saliency.jump_ratio': 'a larger jump than rest_jump_m and this many times the largest step '
-                           'of the last 0.25 s restarts the window (re-placed while settling)',
+    'saliency.jump_ratio': 'a jump larger than rest_jump_m and this many times as fast as the '
+                           'fastest step of the last 0.25 s (at rest: this many times the '
+                           'farthest the object got then) restarts the window (re-placed)',
     'head.base_position': 'head_base origin in world [x, y, z] (m)',
     'head.base_yaw': 'head_base yaw in world (rad)',
     'head.neck_height': 'tilt axis above the pan joint (m)',

@@ -176,25 +176,38 @@ class SaliencyEstimator:
         times smaller (an object still settling after being put down, then re-placed between
         two frames: 8 cm in one frame after steps of 9 mm is 1.2 m/s, as fast as a shake): the
         object was put somewhere else (between demonstrations) or the track switched, it did not
-        move there. A shake's steps change gradually from frame to frame."""
+        move there. A shake's steps change gradually from frame to frame.
+
+        Skipped frames (a live node that falls behind the images) leave a sparse history: the
+        step ratio is one of speeds (a step across a skipped frame is two frames' way), and at
+        rest the jump must also be ``jump_ratio`` times the farthest the object got in the last
+        0.25 s, so that a shake starting in a sparse history is not taken for a re-placement."""
         c = self.config
         t_last, p_last, _ = history[-1]
+        gap = max(stamp - t_last, 1e-3)
         jump = float(np.linalg.norm(position - p_last))
-        if jump > c.max_speed_mps * max(stamp - t_last, 1e-3):
+        if jump > c.max_speed_mps * gap:
             return True
         if jump <= c.rest_jump_m or len(history) < 3:
             return False
-        # speed over the last ~0.25 s (long enough that tracking noise does not look like motion)
+        # speed over the last ~0.25 s (long enough that tracking noise does not look like
+        # motion), by the farthest the object got from where it was then: an oscillation (a
+        # shake starting) can come back near its start within that time and is not at rest
         k = len(history) - 3
         while k > 0 and t_last - history[k - 1][0] <= 0.25:
             k -= 1
         t_old, p_old, _ = history[k]
-        speed = float(np.linalg.norm(p_last - p_old)) / max(t_last - t_old, 1e-3)
-        if speed < c.rest_speed_mps:
-            return True
-        recent = np.array([h[1] for h in itertools.islice(history, k, None)])
-        largest_step = float(np.linalg.norm(np.diff(recent, axis=0), axis=1).max())
-        return jump > c.jump_ratio * largest_step
+        recent = list(itertools.islice(history, k, None))
+        points = np.array([h[1] for h in recent])
+        excursion = float(np.linalg.norm(points[1:] - p_old, axis=1).max())
+        if excursion / max(t_last - t_old, 1e-3) < c.rest_speed_mps:
+            # and the jump stands out of that: a sparse history (skipped frames) of a shake
+            # that is only starting can look slow, but its next step is no larger than the
+            # way it already went
+            return jump > c.jump_ratio * excursion
+        steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
+        intervals = np.maximum(np.diff([h[0] for h in recent]), 1e-3)
+        return jump / gap > c.jump_ratio * float((steps / intervals).max())
 
     def _apply_hysteresis(self, stamp: float, saliency: dict[str, float]) -> bool:
         c = self.config
