@@ -4,12 +4,11 @@
         [--params src/ts_tracker/config/objects/leapfrog.yaml]
 
 A live ``tracker`` that falls behind the images skips pairs (from about 5x replay on this
-machine, docs/robustness.md). This replays the bag's images, camera info, head states and
-``/demonstration/index`` through the offline pipeline (``TrackingPipeline``, the node's core)
+machine, docs/robustness.md). This tracks the bag with ``track_bag`` (the node's pipeline)
 with each stereo pair skipped at random with probability ``--skip`` (one run per seed), and
-prints per run the salient object when each demonstration starts, which is the one the pool
-gives that demonstration. The scenario's teacher shakes the object it moves next, so the right
-answer is the bag's own salient object per demonstration without skipping (run 'none' first).
+prints per run the salient object when each demonstration starts
+(``TrackedBag.salient_per_segment``), the one the pool gives that demonstration, against the
+run without skipping (first line).
 Measures and prints; asserts nothing.
 """
 
@@ -21,47 +20,27 @@ from pathlib import Path
 
 import numpy as np
 
-from ts_rosbag import open_bag
-from ts_tracker import conversions as conv
 from ts_tracker.config import load_parameters, pipeline_config_from_parameters
-from ts_tracker.errors import TrackerError
-from ts_tracker.offline import HEAD_TOPIC, IMAGE_TOPICS, INDEX_TOPIC, INFO_TOPICS, _stamp_ns
+from ts_tracker.offline import track_bag
 from ts_tracker.pipeline import PipelineConfig, TrackingPipeline
 
 
-def salient_at_starts(messages: list, image_side: dict[str, str], skipped: set[int],
-                      config: PipelineConfig | None) -> dict[int, str | None]:
-    """The salient object when each demonstration index was first announced, with the stereo
-    pairs of the stamps ``skipped`` (ns) left out (``image_side``: image topic -> view)."""
-    info_side = {t: s for s, t in INFO_TOPICS.items()}
-    pipeline = TrackingPipeline(config)
-    salient: str | None = None
-    starts: dict[int, str | None] = {}
-    for topic, t_ns, msg in messages:
-        try:
-            if topic in image_side:
-                stamp = _stamp_ns(msg, t_ns)
-                if stamp in skipped:
-                    continue
-                image = (conv.compressed_to_bgr(msg) if topic.endswith('compressed')
-                         else conv.image_to_bgr(msg))
-                outputs = pipeline.add_image(image_side[topic], stamp, image)
-            elif topic in info_side:
-                pipeline.set_camera(info_side[topic], conv.camera_info_to_camera(msg))
-                outputs = []
-            elif topic == HEAD_TOPIC:
-                stamp_s, pan, tilt = conv.joint_state_to_head(msg)
-                outputs = pipeline.add_head_state(stamp_s if stamp_s > 0 else t_ns * 1e-9,
-                                                  pan, tilt)
-            else:
-                if int(msg.data) >= 0:
-                    starts.setdefault(int(msg.data), salient)
-                outputs = []
-        except TrackerError:
-            continue
-        for out in outputs:
-            salient = out.saliency.salient
-    return starts
+def salient_at_starts(bag: Path, config: PipelineConfig | None, skipped: set[int],
+                      seen: set[int] | None = None) -> dict[int, str | None]:
+    """The salient object at each demonstration's start with the views of the stamps
+    ``skipped`` (ns) left out; the stamps of the views offered are added to ``seen``."""
+    add_image = TrackingPipeline.add_image
+
+    def skipping(self, side, stamp_ns, image):
+        if seen is not None:
+            seen.add(stamp_ns)
+        return [] if stamp_ns in skipped else add_image(self, side, stamp_ns, image)
+
+    TrackingPipeline.add_image = skipping
+    try:
+        return track_bag(bag, config).salient_per_segment()
+    finally:
+        TrackingPipeline.add_image = add_image
 
 
 def main() -> int:
@@ -73,21 +52,15 @@ def main() -> int:
     args = parser.parse_args()
     config = (pipeline_config_from_parameters(load_parameters(args.params)) if args.params
               else None)
-    with open_bag(args.bag) as bag:
-        present = {name for name, info in bag.topics.items() if info.count > 0}
-        # raw images where the bag has them, else compressed (as track_bag)
-        image_side = {raw if raw in present else compressed: side
-                      for side, (raw, compressed) in IMAGE_TOPICS.items()}
-        wanted = [*image_side, *INFO_TOPICS.values(), HEAD_TOPIC, INDEX_TOPIC]
-        messages = list(bag.messages([t for t in wanted if t in present]))
-    stamps = sorted({_stamp_ns(m, t) for topic, t, m in messages if topic in image_side})
-    reference = salient_at_starts(messages, image_side, set(), config)
+    seen: set[int] = set()
+    reference = salient_at_starts(args.bag, config, set(), seen)
+    stamps = sorted(seen)
     print(f'{args.bag}: {len(stamps)} stereo pairs; none skipped: {reference}')
     wrong = 0
     for seed in range(args.seeds):
         rng = np.random.default_rng(seed)
         skipped = {s for s in stamps if rng.random() < args.skip}
-        starts = salient_at_starts(messages, image_side, skipped, config)
+        starts = salient_at_starts(args.bag, config, skipped)
         differ = [i for i in reference if starts.get(i) != reference[i]]
         wrong += len(differ)
         print(f'seed {seed}: {len(skipped)} pairs skipped, {starts}'

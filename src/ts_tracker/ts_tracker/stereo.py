@@ -245,8 +245,8 @@ class StereoMatcher:
                     upwards = refined.axis
                     elevation_std = math.radians(self.config.end_ellipse_elevation_std_deg)
             elif ends is not None and self.config.end_tip_axis_std_deg > 0.0:
-                plane_std = self._plane_elevation_std(rl, rr)
-                tilted = ends.refine_with_tips(rl.blob, rr.blob, upwards, position, plane_std)
+                tilted = ends.refine_with_tips(rl.blob, rr.blob, upwards, position,
+                                               self._plane_elevation_std(rl, rr))
                 if tilted is not None:
                     axis = tilted.axis if float(tilted.axis @ axis) >= 0.0 else -tilted.axis
                     upwards = tilted.axis
