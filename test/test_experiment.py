@@ -37,7 +37,8 @@ def test_leapfrog_end_to_end(ros_graph, tmp_path):
     assert not folder.name.endswith('.partial') and not (folder / 'PARTIAL').exists()
     summary = json.loads((folder / 'summary.json').read_text())
     # what the live graph did, for a failure that only a loaded machine shows (once in CI,
-    # 2026-12-22: A.3[salient] selected besides A.5, demonstration 0's salient object green)
+    # 2026-12-22: A.3[salient] selected besides A.5, demonstration 0's salient object green;
+    # lost head states give exactly that, docs/robustness.md "Lost head states")
     logs = folder / 'logs'
     seen = ' | '.join(
         [line.split(']: ', 1)[-1] for line in (logs / 'pool.log').read_text().splitlines()

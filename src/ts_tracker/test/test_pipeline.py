@@ -19,14 +19,56 @@ def test_head_state_is_interpolated_and_not_extrapolated_far() -> None:
     with pytest.raises(HeadStateError, match='no head joint state'):
         buffer.at(0.0)
     buffer.add(1.0, 0.0, 0.2)
+    with pytest.raises(HeadStateError, match='one head joint state only'):
+        buffer.at(0.98)  # whether the head moves is not known yet
     buffer.add(1.2, 0.2, 0.4)
     buffer.add(1.1, 0.1, 0.3)  # out of order is sorted in
     assert buffer.at(1.05) == pytest.approx((0.05, 0.25))
-    assert buffer.at(1.25) == pytest.approx((0.2, 0.4))  # nearest, within 0.1 s
+    with pytest.raises(HeadStateError, match=r'moves at 1\.00 rad/s'):
+        buffer.at(1.25)  # the nearest state, but the head was turning there
+    buffer.add(1.3, 0.2, 0.4)  # and stopped
+    assert buffer.at(1.35) == pytest.approx((0.2, 0.4))  # nearest, within 0.1 s, head still
     with pytest.raises(HeadStateError, match=r'within 0\.1 s'):
         buffer.at(1.5)
     with pytest.raises(HeadStateError, match='not finite'):
         buffer.add(1.3, math.nan, 0.0)
+
+
+def test_a_gap_of_lost_head_states_across_a_stop_gives_no_pose() -> None:
+    """The start of bags/leapfrog (the head turns at 2 rad/s and stops at 0.067 s) with the
+    states at 0.033 and 0.067 s lost: interpolating between 0 and 0.1 s would put the head
+    0.04 rad (4 cm at 1 m) off at 0.067 s; with every state, or with the head still, the
+    interpolation stands."""
+    full = [(0.0, 0.0), (1 / 30, -0.0667), (2 / 30, -0.1333), (0.1, -0.1389),
+            (4 / 30, -0.1389), (5 / 30, -0.1389)]
+    buffer = HeadStateBuffer()
+    for t, pan in (full[0], *full[3:]):
+        buffer.add(t, pan, 0.42)
+    with pytest.raises(HeadStateError, match='head states lost'):
+        buffer.at(2 / 30)
+    assert buffer.at(0.15) == pytest.approx((-0.1389, 0.42))
+    every = HeadStateBuffer()
+    for t, pan in full:
+        every.add(t, pan, 0.42)
+    assert every.at(2 / 30)[0] == pytest.approx(-0.1333)
+    assert every.at(0.5 / 30)[0] == pytest.approx(-0.0333, abs=1e-4)  # steady turn
+    # a steady turn across a lost state is still a line
+    steady = HeadStateBuffer()
+    for k in (0, 1, 3, 4):
+        steady.add(k / 30, 0.1 * k, 0.42)
+    assert steady.at(2 / 30)[0] == pytest.approx(0.2)
+
+
+def test_an_interval_the_head_moved_over_is_settled_by_the_next_state() -> None:
+    buffer = HeadStateBuffer()
+    buffer.add(0.0, 0.0, 0.42)
+    assert not buffer.settled(0.05)  # no state after it yet
+    buffer.add(0.1, -0.1389, 0.42)
+    assert buffer.settled(0.1) and not buffer.settled(0.05)  # moved: wait for the next
+    buffer.add(0.2, -0.1389, 0.42)
+    assert buffer.settled(0.05) and buffer.settled(0.15)  # 0.1..0.2: the head stood still
+    with pytest.raises(HeadStateError, match='head states lost'):
+        buffer.at(0.05)  # a stop inside 0.0..0.1 (the next interval's speed is 0)
 
 
 def test_pair_waits_for_the_head_state_after_its_stamp() -> None:
@@ -42,7 +84,10 @@ def test_pair_waits_for_the_head_state_after_its_stamp() -> None:
     pipeline.add_head_state(0.9, 0.0, 0.3)
     assert pipeline.add_image('left', 1_000_000_000, left) == []
     assert pipeline.add_image('right', 1_000_000_000, right) == []  # head known only to 0.9 s
-    (out,) = pipeline.add_head_state(1.1, 0.2, 0.3)  # pan 0.1 at t = 1.0 by interpolation
+    # the head turned between 0.9 and 1.1 s: the state after 1.1 s tells whether at a steady
+    # speed
+    assert pipeline.add_head_state(1.1, 0.2, 0.3) == []
+    (out,) = pipeline.add_head_state(1.2, 0.3, 0.3)  # pan 0.1 at t = 1.0 by interpolation
     assert out.pan == pytest.approx(0.1)
     assert np.linalg.norm(out.frame.objects['red'].position - [0.0, 0.0, 0.8]) < 0.005
     assert pipeline.take_errors() == []

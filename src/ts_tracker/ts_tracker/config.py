@@ -115,7 +115,11 @@ _DESCRIPTIONS = {
     'head.tilt_max': 'tilt upper limit (rad)',
     'head.pan_velocity': 'pan velocity limit of the neck (rad/s)',
     'head.tilt_velocity': 'tilt velocity limit of the neck (rad/s)',
-    'pipeline.max_head_extrapolation_s': 'use the nearest head state at most this far away (s)',
+    'pipeline.max_head_extrapolation_s': 'use the nearest head state at most this far away (s), '
+                                         'and only while the head stands still there',
+    'pipeline.max_head_error_rad': 'largest head pose error (rad) accepted from holding or '
+                                   'interpolating head states; a pair whose head pose is less '
+                                   'certain (head states lost while the head moved) is dropped',
     'pipeline.max_pending_pairs': 'stereo pairs waiting for a newer head state',
     'gaze.max_pan_velocity': 'commanded pan velocity bound (rad/s)',
     'gaze.max_tilt_velocity': 'commanded tilt velocity bound (rad/s)',
@@ -162,6 +166,7 @@ def default_parameters() -> dict[str, Any]:
     params.update(_dataclass_defaults('head', geometry, skip=('limits',)))
     params.update(_dataclass_defaults('head', geometry.limits))
     params['pipeline.max_head_extrapolation_s'] = PipelineConfig().max_head_extrapolation_s
+    params['pipeline.max_head_error_rad'] = PipelineConfig().max_head_error_rad
     params['pipeline.max_pending_pairs'] = PipelineConfig().max_pending_pairs
     params.update(_dataclass_defaults('gaze', GazeConfig()))
     return params
@@ -267,6 +272,7 @@ def pipeline_config_from_parameters(flat: Mapping[str, Any]) -> PipelineConfig:
         tracker=tracker,
         saliency=_section(merged, 'saliency', SaliencyConfig),
         max_head_extrapolation_s=float(merged['pipeline.max_head_extrapolation_s']),
+        max_head_error_rad=float(merged['pipeline.max_head_error_rad']),
         max_pending_pairs=int(merged['pipeline.max_pending_pairs']),
     )
 

@@ -2,7 +2,8 @@
 
 It takes the inputs in arrival order - camera calibrations, head joint states, left and right
 images with their stamps - pairs the views by stamp, waits until the head state at the image
-stamp is known (interpolated between joint states), runs :class:`StereoTracker` and feeds the
+stamp is known (interpolated between joint states; where the head moved, with the state after
+them too, :meth:`HeadStateBuffer.settled`), runs :class:`StereoTracker` and feeds the
 saliency estimator. Every refused input raises a :class:`~ts_tracker.errors.TrackerError` whose
 message names the problem; the caller (node: throttled warning; offline: counted) drops it.
 Problems found later, when a waiting pair is tracked, are collected by ``take_errors``.
@@ -34,6 +35,7 @@ class PipelineConfig:
     saliency: SaliencyConfig = field(default_factory=SaliencyConfig)
     head_horizon_s: float = 3.0
     max_head_extrapolation_s: float = 0.1
+    max_head_error_rad: float = 0.002
     max_pending_pairs: int = 3
     pair_timeout_s: float = 1.0
 
@@ -54,7 +56,8 @@ class TrackingPipeline:
     def __init__(self, config: PipelineConfig | None = None) -> None:
         self.config = config or PipelineConfig()
         self.head = HeadStateBuffer(self.config.head_horizon_s,
-                                    self.config.max_head_extrapolation_s)
+                                    self.config.max_head_extrapolation_s,
+                                    self.config.max_head_error_rad)
         self.saliency = SaliencyEstimator(self.config.saliency)
         self._cameras: dict[str, PinholeCamera] = {}
         self._tracker: StereoTracker | None = None
@@ -94,8 +97,10 @@ class TrackingPipeline:
     def add_head_state(self, stamp: float, pan: float, tilt: float) -> list[PipelineOutput]:
         """A head joint state; returns the pairs that were waiting for it."""
         self.head.add(stamp, pan, tilt)
-        ready = [p for p in self._pending if ns_to_seconds(p[0]) <= stamp]
-        self._pending = [p for p in self._pending if ns_to_seconds(p[0]) > stamp]
+        ready, waiting = [], []
+        for p in self._pending:
+            (ready if self.head.settled(ns_to_seconds(p[0])) else waiting).append(p)
+        self._pending = waiting
         return [out for p in ready if (out := self._track(*p)) is not None]
 
     def add_image(
@@ -129,8 +134,8 @@ class TrackingPipeline:
         outputs = []
         while self._pending:
             stamp = ns_to_seconds(self._pending[0][0])
-            covered = len(self.head) > 0 and self.head_latest() >= stamp
-            if not covered and len(self._pending) <= self.config.max_pending_pairs:
+            waiting = not self.head.settled(stamp)
+            if waiting and len(self._pending) <= self.config.max_pending_pairs:
                 break
             out = self._track(*self._pending.pop(0))
             if out is not None:
@@ -143,7 +148,7 @@ class TrackingPipeline:
         return [out for p in pending if (out := self._track(*p)) is not None]
 
     def head_latest(self) -> float:
-        return self.head._t[-1]
+        return self.head.latest
 
     def _track(self, stamp_ns: int, left: NDArray[np.uint8],
                right: NDArray[np.uint8]) -> PipelineOutput | None:

@@ -41,6 +41,10 @@ RELIABLE_10 = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                          history=HistoryPolicy.KEEP_LAST)
 SENSOR = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT,
                     durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
+# head states are small and each one counts (a lost one during a head turn leaves the pose of
+# the pairs there unknown): a busy tracker keeps 3 s of them at 30 Hz instead of 0.17 s
+HEAD_STATES = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT,
+                         durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
 
 NODE_PARAMETERS = {
     'image_transport': ('auto', 'images to use: auto (raw if it arrives, else compressed), raw, '
@@ -130,7 +134,8 @@ class TrackerNode(Node):
                 self.create_subscription(
                     CompressedImage, f'/stereo/{side}/image_raw/compressed',
                     lambda m, s=side: self.on_image(s, 'compressed', m), SENSOR)
-        self.create_subscription(JointState, '/head/joint_states', self.on_joint_state, SENSOR)
+        self.create_subscription(JointState, '/head/joint_states', self.on_joint_state,
+                                 HEAD_STATES)
         self.get_logger().info(
             f'tracker ready: objects {", ".join(self.config.tracker.names)}, '
             f'images {self.transport}'
