@@ -96,6 +96,35 @@ def test_live_tracker_equals_offline(ros_graph, tmp_path: Path) -> None:
     assert offline.salient_per_segment() == {0: 'red'}
 
 
+
+@pytest.mark.timeout(120)
+@pytest.mark.flaky(reruns=1)  # one rerun after a machine stall: docs/robustness.md
+def test_a_looped_bag_is_tracked_in_every_pass(ros_graph, tmp_path: Path) -> None:
+    """bag_play --loop: the stamps jump back at each pass; the tracker starts over instead of
+    keeping the last pass's head states (which crowded the new ones out: most of a pass's
+    pairs dropped for want of a head state)."""
+    bag = tmp_path / 'synthetic'
+    write_synthetic_bag(bag, frames=60)  # 4 s at 15 Hz: longer than the head states' 3 s
+    probe = Probe(ros_graph.env)
+    try:
+        tracker = ros_graph.start('tracker', 'tracker', '--ros-args', '-p',
+                                  'warn_throttle_s:=0.0')
+        ros_graph.wait_log('tracker', 'tracker ready')
+        ros_graph.start('play', 'bag_play', str(bag), '--loop', '--rate', '2',
+                        '--wait-for-subscribers', '/stereo/left/image_raw/compressed',
+                        '/head/joint_states')
+        probe.spin(60.0, until=lambda: len(probe.objects) >= 125)
+        ros_graph.stop('play')
+    finally:
+        probe.close()
+    stamps = [t for t, _ in probe.objects]
+    starts = [0] + [k for k in range(1, len(stamps)) if stamps[k] < stamps[k - 1] - 1.0]
+    assert len(starts) >= 2, (len(stamps), tracker.log()[-2000:])
+    # the second pass, whole (best-effort images: a rare drop allowed)
+    second = (starts[2] if len(starts) > 2 else len(stamps)) - starts[1]
+    assert second >= 55, (second, tracker.log()[-2000:])
+    assert 'start over' in tracker.log()
+
 def test_bad_input_is_warned_about_and_dropped(ros_graph) -> None:
     probe = Probe(ros_graph.env)
     rig = StereoRig.default()

@@ -91,3 +91,36 @@ def test_pair_waits_for_the_head_state_after_its_stamp() -> None:
     assert out.pan == pytest.approx(0.1)
     assert np.linalg.norm(out.frame.objects['red'].position - [0.0, 0.0, 0.8]) < 0.005
     assert pipeline.take_errors() == []
+
+
+def test_a_state_again_at_a_stamp_already_held_replaces_it() -> None:
+    buffer = HeadStateBuffer()
+    for t, pan in ((1.0, 0.0), (1.1, 0.1), (1.2, 0.2), (1.3, 0.3)):
+        buffer.add(t, pan, 0.4)
+    buffer.add(1.1, 0.1, 0.4)  # the same state once more, out of order
+    assert len(buffer) == 4
+    assert buffer.at(1.15) == pytest.approx((0.15, 0.4))
+
+
+def test_stamps_jumping_back_start_the_pipeline_over() -> None:
+    """A bag restarted (bag_play --loop): without starting over, the head states of the pass
+    before would crowd the new ones out of the buffer and the new pass's pairs be dropped."""
+    rig = StereoRig.default()
+    left, right = render_pair([Cylinder('red', (0.0, 0.0, 0.8))], pan=0.1, tilt=0.3, rig=rig)
+    pipeline = TrackingPipeline()
+    pipeline.set_camera('left', rig.left)
+    pipeline.set_camera('right', rig.right)
+
+    def one_pass() -> int:
+        tracked = 0
+        for k in range(60):  # 4 s at 15 Hz, longer than the head states' 3 s horizon
+            stamp_ns = 1_000_000_000 + k * 66_666_667
+            pipeline.add_head_state(stamp_ns * 1e-9, 0.1, 0.3)
+            tracked += len(pipeline.add_image('left', stamp_ns, left))
+            tracked += len(pipeline.add_image('right', stamp_ns, right))
+        return tracked
+
+    assert one_pass() == 60 and pipeline.restarts == 0
+    assert one_pass() == 60 and pipeline.restarts == 1
+    assert pipeline.take_errors() == []
+    assert pipeline.saliency.salient is None

@@ -65,7 +65,10 @@ class HeadStateBuffer:
         if not all(math.isfinite(v) for v in (t, pan, tilt)):
             raise HeadStateError(f'head state (t={t}, pan={pan}, tilt={tilt}) is not finite')
         if self._t and t < self._t[-1]:
-            items = sorted([*zip(self._t, self._pan, self._tilt, strict=True), (t, pan, tilt)])
+            # re-sorted; a state at a stamp already held replaces it (no zero-length interval)
+            items = sorted([*((s, p, q) for s, p, q in zip(self._t, self._pan, self._tilt,
+                                                          strict=True) if s != t),
+                            (t, pan, tilt)])
             self._t, self._pan, self._tilt = (deque(v) for v in zip(*items, strict=True))
         elif self._t and t == self._t[-1]:
             self._pan[-1], self._tilt[-1] = pan, tilt

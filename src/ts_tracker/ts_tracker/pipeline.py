@@ -11,6 +11,7 @@ Problems found later, when a waiting pair is tracked, are collected by ``take_er
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -64,6 +65,30 @@ class TrackingPipeline:
         self._views: dict[int, dict[str, NDArray[np.uint8]]] = {}
         self._pending: list[tuple[int, NDArray[np.uint8], NDArray[np.uint8]]] = []
         self._errors: list[TrackerError] = []
+        self._newest = -math.inf  # newest image or head state stamp (s)
+        self.restarts = 0  # times the stamps jumped back and the pipeline started over
+
+    def _restart_if_back(self, stamp: float) -> None:
+        """Start over (head states, waiting views and pairs, the tracker's and the saliency's
+        memory) when ``stamp`` is more than ``pair_timeout_s`` older than the newest input: the
+        stamps jumped back, a bag restarted (``bag_play --loop``). Kept, the last pass's head
+        states would crowd out the new ones (the buffer keeps the newest ``head_horizon_s``) and
+        every pair of the new pass but its last seconds would be dropped."""
+        if stamp > self._newest:
+            self._newest = stamp
+            return
+        if stamp >= self._newest - self.config.pair_timeout_s:
+            return
+        self.head = HeadStateBuffer(self.config.head_horizon_s,
+                                    self.config.max_head_extrapolation_s,
+                                    self.config.max_head_error_rad)
+        self._views.clear()
+        self._pending.clear()
+        self.saliency.reset()
+        if self._tracker is not None:
+            self._tracker.reset()
+        self._newest = stamp
+        self.restarts += 1
 
     def take_errors(self) -> list[TrackerError]:
         """Problems of pairs dropped while tracking since the last call (e.g. no head state)."""
@@ -96,6 +121,9 @@ class TrackingPipeline:
 
     def add_head_state(self, stamp: float, pan: float, tilt: float) -> list[PipelineOutput]:
         """A head joint state; returns the pairs that were waiting for it."""
+        if not math.isfinite(stamp):
+            raise HeadStateError(f'head state stamp {stamp} is not finite')
+        self._restart_if_back(stamp)
         self.head.add(stamp, pan, tilt)
         ready, waiting = [], []
         for p in self._pending:
@@ -121,6 +149,7 @@ class TrackingPipeline:
                 f'{side} image is {image.shape[1]}x{image.shape[0]} but its camera info says '
                 f'{camera.width}x{camera.height}'
             )
+        self._restart_if_back(ns_to_seconds(stamp_ns))
         views = self._views.setdefault(int(stamp_ns), {})
         views[side] = image
         horizon = int(stamp_ns - self.config.pair_timeout_s * 1e9)

@@ -105,6 +105,7 @@ class TrackerNode(Node):
         self._rate_ref: tuple[int, float] | None = None
         self._stamp_rate = 1.0  # image stamp seconds per wall-clock second (replay rate)
         self.frames = 0
+        self._restarts = 0
 
         # transient local with a history: volatile readers match as before, and a restarted
         # pool gets the frames it missed (docs/robustness.md)
@@ -171,6 +172,9 @@ class TrackerNode(Node):
             image = conv.image_to_bgr(msg) if transport == 'raw' else conv.compressed_to_bgr(msg)
             stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
             self.check_skipped(side, stamp_ns)
+            if self._arrival and stamp_ns < max(self._arrival) - 1_000_000_000:
+                self._arrival.clear()  # stamps jumped back (a bag restarted): a new stream
+                self._rate_ref = None
             self._arrival.setdefault(stamp_ns, time.monotonic())
             self.publish(self.pipeline.add_image(side, stamp_ns, image))
         except TrackerError as err:
@@ -223,6 +227,12 @@ class TrackerNode(Node):
                              'frames after index changes they belong before; replay slower')
 
     def publish(self, outputs: list[PipelineOutput]) -> None:
+        if self.pipeline.restarts != self._restarts:
+            self._restarts = self.pipeline.restarts
+            self.get_logger().info(
+                f'the input stamps jumped back by more than '
+                f'{self.pipeline.config.pair_timeout_s:g} s (a bag restarted?): tracking and '
+                'saliency start over')
         for err in self.pipeline.take_errors():
             self.warn(type(err).__name__, str(err))
         for out in outputs:

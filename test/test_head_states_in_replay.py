@@ -1,12 +1,15 @@
-"""Head states lost at the start of a replay (a live tracker whose head-state subscription
-dropped some while the head turned, docs/robustness.md): the pairs whose head pose is not known
-are dropped with a named reason, and the shaken object is still the salient one."""
+"""Head states in a replay (offline, ``track_bag`` on bags/leapfrog; docs/robustness.md):
+- lost at the start, as a live tracker whose head-state subscription dropped some while the head
+  turned: the pairs whose head pose is not known are dropped with a named reason, and the shaken
+  object is still the salient one;
+- a bag played twice (``bag_play --loop``): the second pass is tracked as the first."""
 
 from __future__ import annotations
 
 import pytest
 
 from ts_bringup.node_harness import WORKSPACE
+from ts_tracker import offline
 from ts_tracker.offline import track_bag
 from ts_tracker.pipeline import TrackingPipeline
 
@@ -59,3 +62,38 @@ def test_with_every_head_state_no_pair_is_dropped() -> None:
     result = track_bag(LEAPFROG)
     assert not result.dropped and len(result.frames) == 267
     assert {s.index: result.salient_at(s.start_s) for s in result.segments}[0] == 'red'
+
+
+class _PlayedTwice:
+    """An open bag whose messages come twice, the second time with the same stamps."""
+
+    def __init__(self, bag) -> None:
+        self._bag = bag
+
+    def __getattr__(self, name: str):
+        return getattr(self._bag, name)
+
+    def __enter__(self):
+        self._bag.__enter__()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._bag.__exit__(*exc)
+
+    def messages(self, topics):
+        yield from self._bag.messages(topics)
+        yield from self._bag.messages(topics)
+
+
+def test_a_bag_played_again_is_tracked_again(monkeypatch) -> None:
+    open_bag = offline.open_bag
+    monkeypatch.setattr(offline, 'open_bag', lambda path: _PlayedTwice(open_bag(path)))
+    result = track_bag(LEAPFROG)
+    assert not result.dropped, dict(result.dropped)
+    first, second = result.frames[:267], result.frames[267:]
+    assert len(second) == 267
+    for (t1, seen1), (t2, seen2) in zip(first, second, strict=True):
+        assert t1 == t2 and seen1.keys() == seen2.keys()
+        for name, observation in seen1.items():
+            assert observation[0] == pytest.approx(seen2[name][0], abs=1e-9)
+    assert [s for _, s in result.salient[:267]] == [s for _, s in result.salient[267:]]
