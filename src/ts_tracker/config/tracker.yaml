@@ -29,7 +29,8 @@ tracker:
       tilt_max: 0.9
       pan_velocity: 2.0
       tilt_velocity: 1.5
-    pipeline: {max_head_extrapolation_s: 0.1, max_head_error_rad: 0.002, max_pending_pairs: 3}
+    pipeline: {max_head_extrapolation_s: 0.1, max_head_error_rad: 0.002, max_pending_pairs: 3,
+               max_pair_skew_s: 0.0}
     objects: [red, green, blue, yellow]
     red:
       hsv_ranges: [0, 120, 60, 8, 255, 255, 170, 120, 60, 179, 255, 255]

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from ts_tracker.camera_model import StereoRig
-from ts_tracker.errors import CameraInfoError, HeadStateError, ImageError
+from ts_tracker.errors import CameraInfoError, ConfigError, HeadStateError, ImageError
 from ts_tracker.head_state import HeadStateBuffer
-from ts_tracker.pipeline import TrackingPipeline
+from ts_tracker.pipeline import PipelineConfig, TrackingPipeline
 from ts_tracker.synthetic import Cylinder, render_pair
 
 
@@ -124,3 +124,40 @@ def test_stamps_jumping_back_start_the_pipeline_over() -> None:
     assert one_pass() == 60 and pipeline.restarts == 1
     assert pipeline.take_errors() == []
     assert pipeline.saliency.salient is None
+
+
+def _pipeline(**config) -> tuple[TrackingPipeline, np.ndarray, np.ndarray]:
+    rig = StereoRig.default()
+    left, right = render_pair([Cylinder('red', (0.0, 0.0, 0.8))], pan=0.1, tilt=0.3, rig=rig)
+    pipeline = TrackingPipeline(PipelineConfig(**config))
+    pipeline.set_camera('left', rig.left)
+    pipeline.set_camera('right', rig.right)
+    for k in range(19):  # 1.0-1.9 s
+        pipeline.add_head_state(1.0 + 0.05 * k, 0.1, 0.3)
+    return pipeline, left, right
+
+
+def test_views_of_cameras_not_triggered_together_pair_only_within_the_skew() -> None:
+    # the right camera 3 ms after the left: by default (equal stamps only) never a pair, and
+    # the dropped views say how near the other camera came
+    pipeline, left, right = _pipeline()
+    tracked = []
+    for k in range(20):  # 15 Hz for 1.3 s
+        t = 1_000_000_000 + k * 66_666_667
+        tracked += pipeline.add_image('left', t, left)
+        tracked += pipeline.add_image('right', t + 3_000_000, right)
+    assert tracked == []
+    errors = [str(e) for e in pipeline.take_errors()]
+    assert errors and all(isinstance(e, str) for e in errors)
+    assert 'dropped: no right image at its stamp' in errors[0], errors[0]
+    assert 'the nearest right view is 3.0 ms away; pipeline.max_pair_skew_s' in errors[0]
+    # with a skew of 5 ms they pair, at the left stamp; the nearest waiting view is taken
+    pipeline, left, right = _pipeline(max_pair_skew_s=0.005)
+    assert pipeline.add_image('right', 1_097_000_000, right) == []
+    assert pipeline.add_image('right', 1_102_000_000, right) == []
+    (out,) = pipeline.add_image('left', 1_100_000_000, left)
+    assert out.frame.stamp == pytest.approx(1.1)
+    assert np.linalg.norm(out.frame.objects['red'].position - [0.0, 0.0, 0.8]) < 0.005
+    assert pipeline.add_image('left', 1_300_000_000, left) == []  # 198 ms from the other
+    with pytest.raises(ConfigError, match='max_pair_skew_s'):
+        PipelineConfig(max_pair_skew_s=-0.1)

@@ -121,6 +121,9 @@ _DESCRIPTIONS = {
                                    'interpolating head states; a pair whose head pose is less '
                                    'certain (head states lost while the head moved) is dropped',
     'pipeline.max_pending_pairs': 'stereo pairs waiting for a newer head state',
+    'pipeline.max_pair_skew_s': 'pair a left and a right image whose stamps differ by up to '
+                                'this (s; 0: only equal stamps, cameras triggered together); '
+                                'the pair takes the left stamp',
     'gaze.max_pan_velocity': 'commanded pan velocity bound (rad/s)',
     'gaze.max_tilt_velocity': 'commanded tilt velocity bound (rad/s)',
     'gaze.gain': 'proportional gain towards the target pan/tilt (1/s)',
@@ -168,6 +171,7 @@ def default_parameters() -> dict[str, Any]:
     params['pipeline.max_head_extrapolation_s'] = PipelineConfig().max_head_extrapolation_s
     params['pipeline.max_head_error_rad'] = PipelineConfig().max_head_error_rad
     params['pipeline.max_pending_pairs'] = PipelineConfig().max_pending_pairs
+    params['pipeline.max_pair_skew_s'] = PipelineConfig().max_pair_skew_s
     params.update(_dataclass_defaults('gaze', GazeConfig()))
     return params
 
@@ -274,6 +278,7 @@ def pipeline_config_from_parameters(flat: Mapping[str, Any]) -> PipelineConfig:
         max_head_extrapolation_s=float(merged['pipeline.max_head_extrapolation_s']),
         max_head_error_rad=float(merged['pipeline.max_head_error_rad']),
         max_pending_pairs=int(merged['pipeline.max_pending_pairs']),
+        max_pair_skew_s=float(merged['pipeline.max_pair_skew_s']),
     )
 
 

@@ -15,6 +15,10 @@ class ImageError(TrackerError, ValueError):
     """An image is empty, has an unsupported encoding or does not match its camera info."""
 
 
+class UnpairedImageError(ImageError):
+    """A view waited longer than the pair timeout for the other camera's view of its instant."""
+
+
 class CameraInfoError(TrackerError, ValueError):
     """A camera info is missing or malformed."""
 

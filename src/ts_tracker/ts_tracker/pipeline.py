@@ -18,7 +18,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ts_tracker.camera_model import PinholeCamera, StereoRig
-from ts_tracker.errors import CameraInfoError, HeadStateError, ImageError, TrackerError
+from ts_tracker.errors import (
+    CameraInfoError,
+    ConfigError,
+    HeadStateError,
+    ImageError,
+    TrackerError,
+    UnpairedImageError,
+)
 from ts_tracker.head_state import HeadStateBuffer
 from ts_tracker.saliency import SaliencyConfig, SaliencyEstimator, SaliencyState
 from ts_tracker.tracker import FrameResult, StereoTracker, TrackerConfig
@@ -39,6 +46,12 @@ class PipelineConfig:
     max_head_error_rad: float = 0.002
     max_pending_pairs: int = 3
     pair_timeout_s: float = 1.0
+    max_pair_skew_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.max_pair_skew_s) and self.max_pair_skew_s >= 0.0):
+            raise ConfigError(f'pipeline.max_pair_skew_s must be finite and >= 0, got '
+                              f'{self.max_pair_skew_s}')
 
 
 @dataclass(frozen=True)
@@ -62,32 +75,36 @@ class TrackingPipeline:
         self.saliency = SaliencyEstimator(self.config.saliency)
         self._cameras: dict[str, PinholeCamera] = {}
         self._tracker: StereoTracker | None = None
-        self._views: dict[int, dict[str, NDArray[np.uint8]]] = {}
+        # per camera the views waiting for the other camera's view of their instant
+        self._views: dict[str, dict[int, NDArray[np.uint8]]] = {'left': {}, 'right': {}}
         self._pending: list[tuple[int, NDArray[np.uint8], NDArray[np.uint8]]] = []
         self._errors: list[TrackerError] = []
-        self._newest = -math.inf  # newest image or head state stamp (s)
+        # newest stamp (s) of the images and of the head states
+        self._newest = {'image': -math.inf, 'head': -math.inf}
         self.restarts = 0  # times the stamps jumped back and the pipeline started over
 
-    def _restart_if_back(self, stamp: float) -> None:
+    def _restart_if_back(self, stream: str, stamp: float) -> None:
         """Start over (head states, waiting views and pairs, the tracker's and the saliency's
-        memory) when ``stamp`` is more than ``pair_timeout_s`` older than the newest input: the
-        stamps jumped back, a bag restarted (``bag_play --loop``). Kept, the last pass's head
-        states would crowd out the new ones (the buffer keeps the newest ``head_horizon_s``) and
-        every pair of the new pass but its last seconds would be dropped."""
-        if stamp > self._newest:
-            self._newest = stamp
-            return
-        if stamp >= self._newest - self.config.pair_timeout_s:
+        memory) when ``stamp`` is more than ``pair_timeout_s`` older than the newest of its
+        ``stream`` ('image' or 'head'; images lag head states by their latency, so the
+        streams are not compared with each other): the stamps jumped back, a bag restarted
+        (``bag_play --loop``). Kept, the last pass's head states would crowd out the new ones
+        (the buffer keeps the newest ``head_horizon_s``) and every pair of the new pass but its
+        last seconds would be dropped."""
+        newest = self._newest[stream]
+        if stamp >= newest - self.config.pair_timeout_s:
+            self._newest[stream] = max(newest, stamp)
             return
         self.head = HeadStateBuffer(self.config.head_horizon_s,
                                     self.config.max_head_extrapolation_s,
                                     self.config.max_head_error_rad)
-        self._views.clear()
+        for waiting in self._views.values():
+            waiting.clear()
         self._pending.clear()
         self.saliency.reset()
         if self._tracker is not None:
             self._tracker.reset()
-        self._newest = stamp
+        self._newest = {'image': -math.inf, 'head': -math.inf, stream: stamp}
         self.restarts += 1
 
     def take_errors(self) -> list[TrackerError]:
@@ -123,7 +140,7 @@ class TrackingPipeline:
         """A head joint state; returns the pairs that were waiting for it."""
         if not math.isfinite(stamp):
             raise HeadStateError(f'head state stamp {stamp} is not finite')
-        self._restart_if_back(stamp)
+        self._restart_if_back('head', stamp)
         self.head.add(stamp, pan, tilt)
         ready, waiting = [], []
         for p in self._pending:
@@ -149,16 +166,19 @@ class TrackingPipeline:
                 f'{side} image is {image.shape[1]}x{image.shape[0]} but its camera info says '
                 f'{camera.width}x{camera.height}'
             )
-        self._restart_if_back(ns_to_seconds(stamp_ns))
-        views = self._views.setdefault(int(stamp_ns), {})
-        views[side] = image
-        horizon = int(stamp_ns - self.config.pair_timeout_s * 1e9)
-        for old in [s for s in self._views if s < horizon]:
-            del self._views[old]
-        if len(views) < 2:
+        self._restart_if_back('image', ns_to_seconds(stamp_ns))
+        stamp_ns = int(stamp_ns)
+        other = 'right' if side == 'left' else 'left'
+        self._drop_unpaired(stamp_ns - int(self.config.pair_timeout_s * 1e9))
+        mate = self._mate(other, stamp_ns)
+        if mate is None:
+            self._views[side][stamp_ns] = image
             return []
-        del self._views[int(stamp_ns)]
-        self._pending.append((int(stamp_ns), views['left'], views['right']))
+        other_image = self._views[other].pop(mate)
+        # the pair is the left camera's instant (its frame is the reference)
+        left_stamp = stamp_ns if side == 'left' else mate
+        views = {side: image, other: other_image}
+        self._pending.append((left_stamp, views['left'], views['right']))
         self._pending.sort(key=lambda p: p[0])
         outputs = []
         while self._pending:
@@ -170,6 +190,36 @@ class TrackingPipeline:
             if out is not None:
                 outputs.append(out)
         return outputs
+
+    def _mate(self, side: str, stamp_ns: int) -> int | None:
+        """The stamp of the waiting ``side`` view that pairs with a view at ``stamp_ns``: the
+        same stamp, or with ``max_pair_skew_s`` the nearest within it (cameras that are not
+        triggered together); None if none waits."""
+        waiting = self._views[side]
+        if stamp_ns in waiting:
+            return stamp_ns
+        skew = round(self.config.max_pair_skew_s * 1e9)
+        if skew <= 0 or not waiting:
+            return None
+        nearest = min(waiting, key=lambda s: abs(s - stamp_ns))
+        return nearest if abs(nearest - stamp_ns) <= skew else None
+
+    def _drop_unpaired(self, horizon_ns: int) -> None:
+        """Drop the views older than ``horizon_ns`` still waiting for their other view, each
+        with an error that says how near the other camera's views came (views of two cameras
+        that are not triggered together never share a stamp)."""
+        for side, other in (('left', 'right'), ('right', 'left')):
+            for old in [s for s in self._views[side] if s < horizon_ns]:
+                del self._views[side][old]
+                candidates = self._views[other]
+                hint = ''
+                if candidates:
+                    nearest = min(abs(s - old) for s in candidates) * 1e-9
+                    hint = (f' (the nearest {other} view is {1e3 * nearest:.1f} ms away; '
+                            'pipeline.max_pair_skew_s pairs views up to that far apart)')
+                self._errors.append(UnpairedImageError(
+                    f'{side} image at t={ns_to_seconds(old):.3f} dropped: no {other} image at '
+                    f'its stamp within {self.config.pair_timeout_s:g} s{hint}'))
 
     def flush(self) -> list[PipelineOutput]:
         """Track every waiting pair with the head states there are (end of a bag)."""
