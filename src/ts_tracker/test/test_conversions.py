@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import cv2
 import numpy as np
 import pytest
 from sensor_msgs.msg import CameraInfo, Image, JointState
@@ -115,3 +116,43 @@ def test_saliency_diagnostics_round_trip() -> None:
 
 def test_head_command_layout() -> None:
     assert conv.msg_to_head_command(conv.head_command_to_msg(0.1, 0.2)) == (0.1, 0.2)
+
+
+@pytest.mark.parametrize('pattern', ['rggb', 'bggr', 'gbrg', 'grbg'])
+def test_bayer_images_are_demosaiced_with_their_pattern(pattern: str) -> None:
+    # a camera's raw colour filter array of a flat colour: every interior pixel must come back
+    # as that colour (a pattern read as another would swap red and blue)
+    bgr = np.array([30, 120, 200], np.uint8)
+    channel = {'b': 0, 'g': 1, 'r': 2}
+    raw = np.empty((8, 10), np.uint8)
+    for dy in (0, 1):
+        for dx in (0, 1):
+            raw[dy::2, dx::2] = bgr[channel[pattern[2 * dy + dx]]]
+    out = conv.image_to_bgr(Image(width=10, height=8, step=10, encoding=f'bayer_{pattern}8',
+                                  data=raw.tobytes()))
+    assert out.shape == (8, 10, 3)
+    np.testing.assert_allclose(out[2:-2, 2:-2].reshape(-1, 3), np.tile(bgr, (24, 1)), atol=1)
+
+
+@pytest.mark.parametrize('encoding, packed', [('yuv422', 'UYVY'), ('yuv422_yuy2', 'YUY2')])
+def test_packed_yuv422_images_decode(encoding: str, packed: str) -> None:
+    bgr = np.zeros((4, 8, 3), np.uint8)
+    bgr[:, :4] = (30, 120, 200)
+    bgr[:, 4:] = (200, 60, 20)
+    yuv = cv2.cvtColor(bgr, getattr(cv2, f'COLOR_BGR2YUV_{packed}'))  # (4, 8, 2)
+    out = conv.image_to_bgr(Image(width=8, height=4, step=16, encoding=encoding,
+                                  data=yuv.tobytes()))
+    np.testing.assert_allclose(out.astype(int), bgr.astype(int), atol=4)
+    with pytest.raises(ImageError, match='odd width'):
+        conv.image_to_bgr(Image(width=7, height=4, step=14, encoding=encoding,
+                                data=bytes(56)))
+
+
+@pytest.mark.parametrize('bigendian', [False, True])
+def test_16_bit_images_keep_their_high_byte(bigendian: bool) -> None:
+    rng = np.random.default_rng(1)
+    bgr = rng.integers(0, 255, (3, 5, 3), dtype=np.uint8)
+    wide = (bgr[:, :, ::-1].astype(np.uint16) * 257).astype('>u2' if bigendian else '<u2')
+    out = conv.image_to_bgr(Image(width=5, height=3, step=30, encoding='rgb16',
+                                  is_bigendian=bigendian, data=wide.tobytes()))
+    np.testing.assert_array_equal(out, bgr)

@@ -124,11 +124,27 @@ def observations_to_markers(
 
 
 # ----------------------------------------------------------------------------- images
-_CHANNELS = {'rgb8': 3, 'bgr8': 3, 'rgba8': 4, 'bgra8': 4, 'mono8': 1, '8uc1': 1, '8uc3': 3}
+# encoding -> (channels, bytes per channel); names as in sensor_msgs/image_encodings.hpp
+_LAYOUT = {'rgb8': (3, 1), 'bgr8': (3, 1), 'rgba8': (4, 1), 'bgra8': (4, 1), 'mono8': (1, 1),
+           '8uc1': (1, 1), '8uc3': (3, 1), 'rgb16': (3, 2), 'bgr16': (3, 2), 'mono16': (1, 2),
+           # packed 4:2:2 (USB cameras): yuv422 is UYVY, yuv422_yuy2 is YUYV
+           'yuv422': (2, 1), 'uyvy': (2, 1), 'yuv422_yuy2': (2, 1), 'yuyv': (2, 1),
+           'bayer_rggb8': (1, 1), 'bayer_bggr8': (1, 1), 'bayer_gbrg8': (1, 1),
+           'bayer_grbg8': (1, 1)}
+_TO_BGR = {'rgb8': cv2.COLOR_RGB2BGR, 'rgb16': cv2.COLOR_RGB2BGR,
+           'rgba8': cv2.COLOR_RGBA2BGR, 'bgra8': cv2.COLOR_BGRA2BGR,
+           'mono8': cv2.COLOR_GRAY2BGR, '8uc1': cv2.COLOR_GRAY2BGR, 'mono16': cv2.COLOR_GRAY2BGR,
+           'yuv422': cv2.COLOR_YUV2BGR_UYVY, 'uyvy': cv2.COLOR_YUV2BGR_UYVY,
+           'yuv422_yuy2': cv2.COLOR_YUV2BGR_YUY2, 'yuyv': cv2.COLOR_YUV2BGR_YUY2,
+           # the raw colour filter array of the camera, demosaiced (bilinear)
+           'bayer_rggb8': cv2.COLOR_BayerRGGB2BGR, 'bayer_bggr8': cv2.COLOR_BayerBGGR2BGR,
+           'bayer_gbrg8': cv2.COLOR_BayerGBRG2BGR, 'bayer_grbg8': cv2.COLOR_BayerGRBG2BGR}
 
 
 def image_to_bgr(msg: Image) -> NDArray[np.uint8]:
-    """sensor_msgs/Image (rgb8, bgr8, rgba8, bgra8, mono8) -> (H, W, 3) uint8 BGR array.
+    """sensor_msgs/Image -> (H, W, 3) uint8 BGR array. Encodings: rgb8, bgr8, rgba8, bgra8,
+    mono8, rgb16, bgr16, mono16 (the high byte kept), yuv422 (UYVY), yuv422_yuy2 (YUYV) and
+    bayer_{rggb,bggr,gbrg,grbg}8 (demosaiced).
 
     Raises ImageError for an empty image, an unsupported encoding or a data size that does not
     match width, height and step.
@@ -136,26 +152,29 @@ def image_to_bgr(msg: Image) -> NDArray[np.uint8]:
     encoding = msg.encoding.lower()
     if msg.width == 0 or msg.height == 0 or len(msg.data) == 0:
         raise ImageError(f'empty image ({msg.width}x{msg.height}, {len(msg.data)} bytes)')
-    if encoding not in _CHANNELS:
-        raise ImageError(f'unsupported image encoding {msg.encoding!r} (use rgb8, bgr8 or mono8)')
-    channels = _CHANNELS[encoding]
-    row = msg.width * channels
+    if encoding not in _LAYOUT:
+        raise ImageError(f'unsupported image encoding {msg.encoding!r} (use one of '
+                         f'{", ".join(sorted(_LAYOUT))})')
+    channels, depth = _LAYOUT[encoding]
+    if channels == 2 and msg.width % 2:  # 4:2:2 shares each chroma pair between two pixels
+        raise ImageError(f'{msg.encoding} image of odd width {msg.width}')
+    row = msg.width * channels * depth
     if msg.step < row or len(msg.data) < msg.step * msg.height:
         raise ImageError(
             f'image data of {len(msg.data)} bytes (step {msg.step}) does not fit '
             f'{msg.width}x{msg.height} {msg.encoding}'
         )
     buf = np.frombuffer(msg.data, dtype=np.uint8, count=msg.step * msg.height)
-    pixels = buf.reshape(msg.height, msg.step)[:, :row].reshape(msg.height, msg.width, channels)
-    if encoding in ('rgb8',):
-        return cv2.cvtColor(pixels, cv2.COLOR_RGB2BGR)
-    if encoding == 'rgba8':
-        return cv2.cvtColor(pixels, cv2.COLOR_RGBA2BGR)
-    if encoding == 'bgra8':
-        return cv2.cvtColor(pixels, cv2.COLOR_BGRA2BGR)
-    if channels == 1:
-        return cv2.cvtColor(pixels, cv2.COLOR_GRAY2BGR)
-    return np.ascontiguousarray(pixels)
+    rows = buf.reshape(msg.height, msg.step)[:, :row]
+    if depth == 2:  # 16 bit: the high byte is the 8-bit value
+        high = 0 if msg.is_bigendian else 1
+        rows = np.ascontiguousarray(rows.reshape(msg.height, -1, 2)[:, :, high])
+    pixels = rows.reshape(msg.height, msg.width, channels)
+    code = _TO_BGR.get(encoding)
+    if code is None:
+        return np.ascontiguousarray(pixels)
+    return cv2.cvtColor(np.ascontiguousarray(pixels if channels > 1 else pixels[:, :, 0]),
+                        code)
 
 
 def compressed_to_bgr(msg: CompressedImage) -> NDArray[np.uint8]:
