@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 import pytest
 
@@ -34,6 +35,27 @@ def test_distortion_round_trip() -> None:
     assert np.abs(xy_d - xy).max() > 1e-3  # distortion does something
     np.testing.assert_allclose(undistort_normalized(xy_d, D), xy, atol=1e-10)
 
+
+
+def test_rational_polynomial_distortion_is_opencvs_and_inverts() -> None:
+    # a wide-angle lens as depth cameras publish it (8 coefficients, rational_polynomial):
+    # the same pixels as cv2.projectPoints with those coefficients, and back to the rays
+    D = np.array([2.1, 0.9, 0.0004, -0.0003, 0.03, 2.4, 1.5, 0.15])
+    K = np.array([[390.0, 0.0, 321.0], [0.0, 390.0, 238.0], [0.0, 0.0, 1.0]])
+    camera = PinholeCamera(640, 480, K, D, distortion_model='rational_polynomial')
+    rng = np.random.default_rng(3)
+    points = np.column_stack([rng.uniform(-0.5, 0.5, (300, 2)), np.ones(300)])
+    reference, _ = cv2.projectPoints(points, np.zeros(3), np.zeros(3), K, D)
+    np.testing.assert_allclose(camera.project_raw(points), reference.reshape(-1, 2), atol=1e-9)
+    plumb = distort_normalized(points[:, :2], D[:5])
+    assert np.abs(distort_normalized(points[:, :2], D) - plumb).max() > 1e-2  # k4-k6 count
+    rays = camera.ray_camera(camera.project_raw(points))
+    np.testing.assert_allclose(rays, points / np.linalg.norm(points, axis=1, keepdims=True),
+                               atol=1e-9)
+    with pytest.raises(ValueError, match='unsupported distortion model'):
+        PinholeCamera(640, 480, K, D, distortion_model='equidistant')
+    with pytest.raises(ValueError, match='plumb_bob takes 5 coefficients'):
+        PinholeCamera(640, 480, K, D)
 
 def test_project_then_ray_round_trip() -> None:
     cam = StereoRig.default().left

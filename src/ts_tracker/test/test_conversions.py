@@ -97,6 +97,18 @@ def test_camera_info_round_trip_and_missing_values() -> None:
         conv.camera_info_to_camera(CameraInfo())
 
 
+
+def test_camera_info_with_a_rational_polynomial_lens() -> None:
+    msg = conv.camera_to_camera_info(StereoRig.default().left, 'camera_left', 1.0)
+    msg.distortion_model = 'rational_polynomial'
+    msg.d = [2.1, 0.9, 0.0004, -0.0003, 0.03, 2.4, 1.5, 0.15]
+    camera = conv.camera_info_to_camera(msg)
+    assert camera.distortion_model == 'rational_polynomial' and camera.D.size == 8
+    np.testing.assert_allclose(conv.camera_to_camera_info(camera, 'camera_left', 1.0).d, msg.d)
+    msg.distortion_model = 'equidistant'
+    with pytest.raises(CameraInfoError, match="'equidistant' is not supported"):
+        conv.camera_info_to_camera(msg)
+
 def test_joint_state_rejects_nan_and_missing_joint() -> None:
     stamp, pan, tilt = conv.joint_state_to_head(conv.head_to_joint_state(2.0, 0.1, -0.2))
     assert (stamp, pan, tilt) == (pytest.approx(2.0), pytest.approx(0.1), pytest.approx(-0.2))

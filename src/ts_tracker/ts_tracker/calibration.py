@@ -182,7 +182,7 @@ def camera_to_yaml_dict(camera: PinholeCamera, camera_name: str) -> dict[str, ob
         'camera_name': camera_name,
         'camera_matrix': _matrix(3, 3, camera.K),
         'distortion_model': camera.distortion_model,
-        'distortion_coefficients': _matrix(1, 5, camera.D),
+        'distortion_coefficients': _matrix(1, len(camera.D), camera.D),
         'rectification_matrix': _matrix(3, 3, camera.R),
         'projection_matrix': _matrix(3, 4, camera.P),
     }

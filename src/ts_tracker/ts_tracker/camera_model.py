@@ -4,7 +4,9 @@ Conventions (as in CameraInfo and image_geometry):
 
 - A camera's *optical frame* has z forward, x right, y down. ``K`` (3x3) maps normalised,
   distorted coordinates of that frame to raw image pixels; ``D`` holds the ``plumb_bob``
-  coefficients (k1, k2, p1, p2, k3).
+  coefficients (k1, k2, p1, p2, k3) or the ``rational_polynomial`` ones (k1, k2, p1, p2, k3,
+  k4, k5, k6: the radial factor (1 + k1 r^2 + k2 r^4 + k3 r^6) / (1 + k4 r^2 + k5 r^4 +
+  k6 r^6), as OpenCV's 8-coefficient model; wide-angle depth cameras publish it).
 - ``R`` (3x3) rotates points of the camera's optical frame into its *rectified* frame; ``P`` (3x4)
   projects points given in the rectified frame of the LEFT camera onto the rectified image. For
   the right camera of a horizontal pair ``P[0, 3] = Tx = -fx' * B`` with ``B`` the baseline (m).
@@ -26,6 +28,9 @@ from ts_tracker.errors import CameraInfoError
 Array = NDArray[np.float64]
 
 PLUMB_BOB = 'plumb_bob'
+RATIONAL_POLYNOMIAL = 'rational_polynomial'
+# coefficients of each supported distortion model (CameraInfo.d)
+DISTORTION_COEFFICIENTS = {PLUMB_BOB: 5, RATIONAL_POLYNOMIAL: 8}
 
 # Fixed-point iterations of the inverse distortion; small lens distortion converges in < 10.
 _UNDISTORT_ITERATIONS = 20
@@ -41,12 +46,15 @@ def _points(points: ArrayLike, width: int) -> Array:
 
 
 def distort_normalized(xy: ArrayLike, D: ArrayLike) -> Array:
-    """Apply plumb_bob distortion to normalised image coordinates ``xy`` (N, 2)."""
+    """Apply the lens distortion ``D`` (plumb_bob, or rational_polynomial with 8 coefficients)
+    to normalised image coordinates ``xy`` (N, 2)."""
     xy = _points(xy, 2)
-    k1, k2, p1, p2, k3 = _plumb_bob(D)
+    k1, k2, p1, p2, k3, k4, k5, k6 = _coefficients(D)
     x, y = xy[:, 0], xy[:, 1]
     r2 = x * x + y * y
     radial = 1.0 + k1 * r2 + k2 * r2 * r2 + k3 * r2 * r2 * r2
+    if k4 or k5 or k6:
+        radial = radial / (1.0 + k4 * r2 + k5 * r2 * r2 + k6 * r2 * r2 * r2)
     x_d = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x)
     y_d = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y
     return np.column_stack([x_d, y_d])
@@ -55,11 +63,14 @@ def distort_normalized(xy: ArrayLike, D: ArrayLike) -> Array:
 def undistort_normalized(xy_d: ArrayLike, D: ArrayLike) -> Array:
     """Invert :func:`distort_normalized` by fixed-point iteration (as cv2.undistortPoints)."""
     xy_d = _points(xy_d, 2)
-    k1, k2, p1, p2, k3 = _plumb_bob(D)
+    k1, k2, p1, p2, k3, k4, k5, k6 = _coefficients(D)
+    rational = bool(k4 or k5 or k6)
     x, y = xy_d[:, 0].copy(), xy_d[:, 1].copy()
     for _ in range(_UNDISTORT_ITERATIONS):
         r2 = x * x + y * y
         radial = 1.0 + k1 * r2 + k2 * r2 * r2 + k3 * r2 * r2 * r2
+        if rational:
+            radial = radial / (1.0 + k4 * r2 + k5 * r2 * r2 + k6 * r2 * r2 * r2)
         dx = 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x)
         dy = p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y
         x = (xy_d[:, 0] - dx) / radial
@@ -67,18 +78,21 @@ def undistort_normalized(xy_d: ArrayLike, D: ArrayLike) -> Array:
     return np.column_stack([x, y])
 
 
-def _plumb_bob(D: ArrayLike) -> tuple[float, float, float, float, float]:
-    d = np.zeros(5)
+def _coefficients(D: ArrayLike) -> tuple[float, float, float, float, float, float, float, float]:
+    """(k1, k2, p1, p2, k3, k4, k5, k6) of ``D`` (missing ones 0)."""
+    d = np.zeros(8)
     values = np.asarray(D, dtype=float).ravel()
-    if values.size > 5 and np.any(values[5:] != 0.0):
-        raise ValueError(f'plumb_bob takes at most 5 coefficients, got {values.size}')
-    d[: min(5, values.size)] = values[:5]
-    return float(d[0]), float(d[1]), float(d[2]), float(d[3]), float(d[4])
+    if values.size > 8 and np.any(values[8:] != 0.0):
+        raise ValueError(f'distortion takes at most 8 coefficients (rational_polynomial), got '
+                         f'{values.size}')
+    d[: min(8, values.size)] = values[:8]
+    return tuple(float(v) for v in d)  # type: ignore[return-value]
 
 
 @dataclass(frozen=True)
 class PinholeCamera:
-    """One calibrated camera: image size, K, D (plumb_bob), R and P as in CameraInfo."""
+    """One calibrated camera: image size, K, D (plumb_bob or rational_polynomial), R and P as in
+    CameraInfo."""
 
     width: int
     height: int
@@ -89,10 +103,14 @@ class PinholeCamera:
     distortion_model: str = PLUMB_BOB
 
     def __post_init__(self) -> None:
+        if self.distortion_model not in DISTORTION_COEFFICIENTS:
+            raise ValueError(f'unsupported distortion model {self.distortion_model!r}')
         K = np.asarray(self.K, dtype=float).reshape(3, 3)
-        D = np.zeros(5)
+        D = np.zeros(DISTORTION_COEFFICIENTS[self.distortion_model])
         d = np.asarray(self.D, dtype=float).ravel()
-        D[: min(5, d.size)] = d[:5]
+        if d.size > D.size and np.any(d[D.size:] != 0.0):
+            raise ValueError(f'{self.distortion_model} takes {D.size} coefficients, got {d.size}')
+        D[: min(D.size, d.size)] = d[:D.size]
         R = np.asarray(self.R, dtype=float).reshape(3, 3)
         if self.P is None:
             P = np.hstack([K, np.zeros((3, 1))])
@@ -104,8 +122,6 @@ class PinholeCamera:
         object.__setattr__(self, 'P', P)
         if self.width <= 0 or self.height <= 0:
             raise ValueError(f'image size must be positive, got {self.width}x{self.height}')
-        if self.distortion_model != PLUMB_BOB:
-            raise ValueError(f'unsupported distortion model {self.distortion_model!r}')
         if K[0, 0] <= 0.0 or K[1, 1] <= 0.0:
             raise ValueError(f'focal lengths must be positive, got fx={K[0, 0]}, fy={K[1, 1]}')
 
@@ -240,15 +256,18 @@ class PinholeCamera:
         if arrays['p'][0] <= 0.0 or arrays['p'][5] <= 0.0:
             raise CameraInfoError('camera info field p has no positive focal length (p[0], p[5])')
         model = distortion_model or PLUMB_BOB
-        if model != PLUMB_BOB:
-            raise CameraInfoError(f'camera info distortion model {model!r} is not plumb_bob')
-        if d_arr.size > 5 and np.any(d_arr[5:] != 0.0):
-            raise CameraInfoError(f'plumb_bob takes 5 coefficients, camera info has {d_arr.size}')
+        if model not in DISTORTION_COEFFICIENTS:
+            raise CameraInfoError(f'camera info distortion model {model!r} is not supported '
+                                  f'(plumb_bob, rational_polynomial)')
+        count = DISTORTION_COEFFICIENTS[model]
+        if d_arr.size > count and np.any(d_arr[count:] != 0.0):
+            raise CameraInfoError(f'{model} takes {count} coefficients, camera info has '
+                                  f'{d_arr.size}')
         return cls(
             width=int(width),
             height=int(height),
             K=arrays['k'].reshape(3, 3),
-            D=d_arr[:5] if d_arr.size else np.zeros(5),
+            D=d_arr[:count],
             R=arrays['r'].reshape(3, 3),
             P=arrays['p'].reshape(3, 4),
             distortion_model=model,
