@@ -125,6 +125,49 @@ def test_a_looped_bag_is_tracked_in_every_pass(ros_graph, tmp_path: Path) -> Non
     assert second >= 55, (second, tracker.log()[-2000:])
     assert 'start over' in tracker.log()
 
+
+@pytest.mark.timeout(120)
+@pytest.mark.flaky(reruns=1)  # one rerun after a machine stall: docs/robustness.md
+def test_parameters_set_on_the_running_tracker_take_effect(ros_graph, tmp_path: Path) -> None:
+    """``ros2 param set``: a value the configuration refuses is refused with its reason, the
+    object list needs a restart, and a colour range takes effect on the next pairs."""
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+
+    bag = tmp_path / 'synthetic'
+    write_synthetic_bag(bag, frames=30)
+    probe = Probe(ros_graph.env)
+    client = AsyncParameterClient(probe.node, 'tracker')
+
+    def set_parameter(name: str, value):
+        future = client.set_parameters([Parameter(name, value=value)])
+        probe.spin(15.0, until=future.done)
+        assert future.done(), f'no answer to setting {name}'
+        (result,) = future.result().results
+        return result
+
+    try:
+        tracker = ros_graph.start('tracker', 'tracker', '--ros-args', '-p',
+                                  'warn_throttle_s:=0.0')
+        ros_graph.wait_log('tracker', 'tracker ready')
+        assert client.wait_for_services(timeout_sec=15.0)
+        refused = set_parameter('red.min_area_px', -1.0)
+        assert not refused.successful and 'min_area_px' in refused.reason, refused.reason
+        fixed = set_parameter('objects', ['red'])
+        assert not fixed.successful and 'restart' in fixed.reason, fixed.reason
+        taken = set_parameter('red.hsv_ranges', [90, 120, 60, 100, 255, 255])  # nothing is cyan
+        assert taken.successful, taken.reason
+        play = ros_graph.start('play', 'bag_play', str(bag), '--wait-for-subscribers',
+                               '/stereo/left/image_raw/compressed', '/head/joint_states')
+        probe.spin(60.0, until=lambda: play.popen.poll() is not None)
+        assert ros_graph.wait_exit('play') == 0, play.log()
+        probe.spin(3.0)
+    finally:
+        probe.close()
+    log = tracker.log()
+    assert "object 'red': colour matches nothing" in log, log[-2000:]
+    assert not any('red' in seen for _, seen in probe.objects)
+
 def test_bad_input_is_warned_about_and_dropped(ros_graph) -> None:
     probe = Probe(ros_graph.env)
     rig = StereoRig.default()
@@ -192,7 +235,10 @@ def test_bad_input_is_warned_about_and_dropped(ros_graph) -> None:
     assert np.linalg.norm(obs['red'][0] - np.array([0.0, -0.1, 0.8])) < 0.005
 
 
-def test_gaze_controller_turns_towards_the_salient_object(ros_graph) -> None:
+def _gaze_pans(ros_graph, settings=None) -> list[float]:
+    """The pan commands of a gaze controller that looks at a blue object at (0.2, 0.4, 0.8) m
+    with an ideal neck (the joint state follows the last command), after ``settings`` (a
+    function of the probe, e.g. parameters set on the running controller)."""
     probe = Probe(ros_graph.env)
     salient = probe.node.create_publisher(String, '/attention/salient_object', LATCHED)
     objects = probe.node.create_publisher(MarkerArray, '/tracker/objects', RELIABLE_50)
@@ -201,6 +247,8 @@ def test_gaze_controller_turns_towards_the_salient_object(ros_graph) -> None:
     try:
         ros_graph.start('gaze', 'gaze_controller')
         ros_graph.wait_log('gaze', 'gaze_controller ready')
+        if settings is not None:
+            settings(probe)
         probe.spin(10.0, until=lambda: objects.get_subscription_count() > 0
                    and joints.get_subscription_count() > 0)
         salient.publish(String(data='blue'))
@@ -208,7 +256,7 @@ def test_gaze_controller_turns_towards_the_salient_object(ros_graph) -> None:
         while 'looking at: blue' not in ros_graph.processes['gaze'].log():
             assert time.monotonic() < deadline, 'gaze_controller never got the salient object'
             probe.spin(0.1)
-        for k in range(45):  # an ideal neck: the joint state follows the last command
+        for k in range(45):
             pan, tilt = probe.commands[-1] if probe.commands else (0.0, 0.3)
             joints.publish(conv.head_to_joint_state(k / 30, pan, tilt))
             objects.publish(conv.observations_to_markers(
@@ -218,7 +266,36 @@ def test_gaze_controller_turns_towards_the_salient_object(ros_graph) -> None:
     finally:
         probe.close()
     assert len(probe.commands) > 10
-    pans = [c[0] for c in probe.commands]
+    return [c[0] for c in probe.commands]
+
+
+def test_gaze_controller_turns_towards_the_salient_object(ros_graph) -> None:
+    pans = _gaze_pans(ros_graph)
     assert pans[-1] > pans[0] > -0.01  # turning left (+pan) towards y = +0.4
     steps = np.abs(np.diff(pans))
     assert steps.max() <= 1.2 / 30 + 1e-6  # bounded velocity at 30 Hz
+
+
+def test_gaze_settings_set_on_the_running_controller_take_effect(ros_graph) -> None:
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+
+    answers = {}
+
+    def settings(probe: Probe) -> None:
+        client = AsyncParameterClient(probe.node, 'gaze_controller')
+        assert client.wait_for_services(timeout_sec=15.0)
+        for name, value in (('rate_hz', 10.0), ('head.pan_min', 2.0),
+                            ('gaze.max_pan_velocity', 0.3)):
+            future = client.set_parameters([Parameter(name, value=value)])
+            probe.spin(15.0, until=future.done)
+            answers[name] = future.result().results[0]
+
+    pans = _gaze_pans(ros_graph, settings)
+    assert not answers['rate_hz'].successful and 'restart' in answers['rate_hz'].reason
+    assert not answers['head.pan_min'].successful
+    assert 'pan_min < pan_max' in answers['head.pan_min'].reason
+    assert answers['gaze.max_pan_velocity'].successful
+    assert pans[-1] > pans[0] > -0.01
+    # the new velocity bound at 30 Hz, not the 1.2 rad/s of the start
+    assert np.abs(np.diff(pans)).max() <= 0.3 / 30 + 1e-6

@@ -69,8 +69,11 @@ class SceneSimNode(Node):
 
     def __init__(self) -> None:
         super().__init__('scene_sim')
+        # read only: the world is built from them once (``ros2 param set`` is refused, not
+        # silently ignored)
         for name, (default, description) in PARAMETERS.items():
-            self.declare_parameter(name, default, ParameterDescriptor(description=description))
+            self.declare_parameter(name, default, ParameterDescriptor(
+                description=description, read_only=True))
         p = {name: self.get_parameter(name).value for name in PARAMETERS}
         self.scenario = load_scenario(str(p['scenario']))
         self.seed = int(p['seed'])

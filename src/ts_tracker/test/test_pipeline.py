@@ -161,3 +161,20 @@ def test_views_of_cameras_not_triggered_together_pair_only_within_the_skew() -> 
     assert pipeline.add_image('left', 1_300_000_000, left) == []  # 198 ms from the other
     with pytest.raises(ConfigError, match='max_pair_skew_s'):
         PipelineConfig(max_pair_skew_s=-0.1)
+
+
+def test_a_reconfigured_pipeline_tracks_with_the_new_settings_and_keeps_its_inputs() -> None:
+    from ts_tracker.config import default_parameters, pipeline_config_from_parameters
+
+    pipeline, left, right = _pipeline()
+    (out,) = pipeline.add_image('left', 1_000_000_000, left) or pipeline.add_image(
+        'right', 1_000_000_000, right)
+    assert 'red' in out.frame.objects
+    flat = default_parameters()
+    pipeline.reconfigure(pipeline_config_from_parameters(
+        {**flat, 'red.hsv_ranges': [90, 120, 60, 100, 255, 255], 'saliency.window_s': 0.8}))
+    assert pipeline.saliency.config.window_s == 0.8
+    # the head states and cameras stay: the next pair is tracked, without red (no colour match)
+    pipeline.add_image('left', 1_100_000_000, left)
+    (out,) = pipeline.add_image('right', 1_100_000_000, right)
+    assert 'red' not in out.frame.objects and 'red' in out.frame.missing

@@ -299,6 +299,12 @@ def flatten(tree: Mapping[str, Any], prefix: str = '') -> dict[str, Any]:
     return out
 
 
+def plain_value(value: Any) -> Any:
+    """A ROS parameter value as the configuration takes it (rclpy gives an array parameter set
+    through the parameter service as an array.array)."""
+    return value if isinstance(value, (str, bytes, bool, int, float)) else list(value)
+
+
 def load_parameters(path: Path | str, node: str = 'tracker') -> dict[str, Any]:
     """The flat parameters of ``node`` in a ROS parameter YAML file."""
     path = Path(path)

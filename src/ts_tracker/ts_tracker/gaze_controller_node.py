@@ -11,16 +11,22 @@ import sys
 import time
 
 import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, String
 from visualization_msgs.msg import MarkerArray
 
 from ts_tracker import conversions as conv
-from ts_tracker.config import default_parameters, describe, gaze_config_from_parameters
+from ts_tracker.config import (
+    default_parameters,
+    describe,
+    gaze_config_from_parameters,
+    plain_value,
+)
 from ts_tracker.errors import TrackerError
 from ts_tracker.gaze import GazeController
 
@@ -53,6 +59,7 @@ class GazeControllerNode(Node):
                     name, value, ParameterDescriptor(description=describe(name))).value
         config, geometry = gaze_config_from_parameters(flat)
         self.controller = GazeController(config, geometry)
+        self._flat = flat
         rate = float(self.get_parameter('rate_hz').value)
         if not rate > 0.0:
             raise TrackerError(f'rate_hz must be > 0, got {rate}')
@@ -68,7 +75,31 @@ class GazeControllerNode(Node):
         self.create_subscription(MarkerArray, '/tracker/objects', self.on_objects, RELIABLE_50)
         self.create_subscription(JointState, '/head/joint_states', self.on_joint_state, SENSOR)
         self.create_timer(self.dt, self.on_timer)
+        self.add_on_set_parameters_callback(self.on_set_parameters)
         self.get_logger().info(f'gaze_controller ready at {rate:g} Hz')
+
+    def on_set_parameters(self, params: list[Parameter]) -> SetParametersResult:
+        """``ros2 param set`` on the running controller: the gaze and head settings take effect
+        at the next step (a value the configuration refuses is refused with its reason); the
+        command rate needs a restart."""
+        changes = {p.name: plain_value(p.value) for p in params}
+        if 'rate_hz' in changes:
+            return SetParametersResult(successful=False, reason='rate_hz: set when the '
+                                       'gaze controller starts (restart it with the new value)')
+        controlled = {k: v for k, v in changes.items() if k in self._flat}
+        if controlled:
+            candidate = {**self._flat, **controlled}
+            try:
+                config, geometry = gaze_config_from_parameters(candidate)
+            except (TrackerError, ValueError, TypeError) as err:
+                return SetParametersResult(successful=False, reason=str(err))
+            self._flat = candidate
+            self.controller.config, self.controller.geometry = config, geometry
+        self.pan_joint = str(changes.get('pan_joint', self.pan_joint))
+        self.tilt_joint = str(changes.get('tilt_joint', self.tilt_joint))
+        self.throttle = float(changes.get('warn_throttle_s', self.throttle))
+        self.get_logger().info(f'parameters set: {", ".join(sorted(changes))}')
+        return SetParametersResult(successful=True)
 
     def warn(self, key: str, text: str) -> None:
         now = time.monotonic()

@@ -24,6 +24,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ts_tracker.errors import ConfigError
+
 Array = NDArray[np.float64]
 
 JOINT_NAMES: tuple[str, str] = ('head_pan', 'head_tilt')
@@ -71,6 +73,17 @@ class HeadLimits:
     tilt_max: float = 0.9
     pan_velocity: float = 2.0
     tilt_velocity: float = 1.5
+
+    def __post_init__(self) -> None:
+        values = (self.pan_min, self.pan_max, self.tilt_min, self.tilt_max, self.pan_velocity,
+                  self.tilt_velocity)
+        if not (all(math.isfinite(v) for v in values) and self.pan_min < self.pan_max
+                and self.tilt_min < self.tilt_max and self.pan_velocity > 0.0
+                and self.tilt_velocity > 0.0):
+            raise ConfigError(
+                f'head limits need pan_min < pan_max, tilt_min < tilt_max and velocities > 0, '
+                f'got pan {self.pan_min}..{self.pan_max}, tilt {self.tilt_min}..'
+                f'{self.tilt_max}, velocities {self.pan_velocity}, {self.tilt_velocity}')
 
     def clamp(self, pan: float, tilt: float) -> tuple[float, float]:
         """Pan and tilt clamped into the position limits."""

@@ -49,9 +49,13 @@ class PipelineConfig:
     max_pair_skew_s: float = 0.0
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.max_pair_skew_s) and self.max_pair_skew_s >= 0.0):
-            raise ConfigError(f'pipeline.max_pair_skew_s must be finite and >= 0, got '
-                              f'{self.max_pair_skew_s}')
+        for name in ('max_head_extrapolation_s', 'max_head_error_rad', 'max_pair_skew_s'):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ConfigError(f'pipeline.{name} must be finite and >= 0, got {value}')
+        if self.max_pending_pairs < 0:
+            raise ConfigError(f'pipeline.max_pending_pairs must be >= 0, got '
+                              f'{self.max_pending_pairs}')
 
 
 @dataclass(frozen=True)
@@ -106,6 +110,19 @@ class TrackingPipeline:
             self._tracker.reset()
         self._newest = {'image': -math.inf, 'head': -math.inf, stream: stamp}
         self.restarts += 1
+
+    def reconfigure(self, config: PipelineConfig) -> None:
+        """Take ``config`` while running (parameters set on a live node): the cameras, head
+        states and waiting views and pairs stay; the tracker starts afresh with the new
+        objects and settings; the saliency keeps its history unless its settings changed."""
+        old, self.config = self.config, config
+        self.head.horizon_s = config.head_horizon_s
+        self.head.max_extrapolation_s = config.max_head_extrapolation_s
+        self.head.max_error_rad = config.max_head_error_rad
+        if config.saliency != old.saliency:
+            self.saliency = SaliencyEstimator(config.saliency)
+        if self._tracker is not None and config.tracker != old.tracker:
+            self._tracker = StereoTracker(self._tracker.rig, config.tracker)
 
     def take_errors(self) -> list[TrackerError]:
         """Problems of pairs dropped while tracking since the last call (e.g. no head state)."""

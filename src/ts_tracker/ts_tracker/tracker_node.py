@@ -15,9 +15,10 @@ from typing import Any
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from rcl_interfaces.msg import ParameterDescriptor
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image, JointState
 from std_msgs.msg import String
@@ -29,6 +30,7 @@ from ts_tracker.config import (
     describe,
     object_parameters,
     pipeline_config_from_parameters,
+    plain_value,
 )
 from ts_tracker.errors import TrackerError
 from ts_tracker.pipeline import PipelineOutput, TrackingPipeline
@@ -45,6 +47,10 @@ SENSOR = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT,
 # the pairs there unknown): a busy tracker keeps 3 s of them at 30 Hz instead of 0.17 s
 HEAD_STATES = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT,
                          durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
+
+# parameters that shape the subscriptions, the publishers or the declared object parameters
+RESTART_PARAMETERS = frozenset({'objects', 'image_transport', 'history_depth'})
+
 
 NODE_PARAMETERS = {
     'image_transport': ('auto', 'images to use: auto (raw if it arrives, else compressed), raw, '
@@ -88,6 +94,7 @@ class TrackerNode(Node):
                 flat[full] = self.declare_parameter(full, default, descriptor).value
         self.config = pipeline_config_from_parameters(flat)
         self.pipeline = TrackingPipeline(self.config)
+        self._flat = flat
         self.transport = str(self.get_parameter('image_transport').value)
         if self.transport not in ('auto', 'raw', 'compressed'):
             raise TrackerError(f'image_transport must be auto, raw or compressed, '
@@ -137,6 +144,7 @@ class TrackerNode(Node):
                     lambda m, s=side: self.on_image(s, 'compressed', m), SENSOR)
         self.create_subscription(JointState, '/head/joint_states', self.on_joint_state,
                                  HEAD_STATES)
+        self.add_on_set_parameters_callback(self.on_set_parameters)
         self.get_logger().info(
             f'tracker ready: objects {", ".join(self.config.tracker.names)}, '
             f'images {self.transport}'
@@ -149,6 +157,33 @@ class TrackerNode(Node):
         if now - self._last_warn.get(key, -1e9) >= self.throttle:
             self._last_warn[key] = now
             self.get_logger().warning(text)
+
+    def on_set_parameters(self, params: list[Parameter]) -> SetParametersResult:
+        """``ros2 param set`` on the running tracker: colour ranges, sizes, shapes and every
+        segmentation, stereo, saliency, head and pipeline setting take effect from the next
+        pair (the pipeline is reconfigured; a value the configuration refuses is refused with
+        its reason); what shapes the subscriptions or the publishers needs a restart."""
+        changes = {p.name: plain_value(p.value) for p in params}
+        fixed = sorted(set(changes) & RESTART_PARAMETERS)
+        if fixed:
+            return SetParametersResult(
+                successful=False, reason=f'{", ".join(fixed)}: set when the tracker starts '
+                                         '(restart it with the new value)')
+        tracked = {k: v for k, v in changes.items() if k in self._flat}
+        if tracked:
+            candidate = {**self._flat, **tracked}
+            try:
+                config = pipeline_config_from_parameters(candidate)
+            except (TrackerError, ValueError, TypeError) as err:
+                return SetParametersResult(successful=False, reason=str(err))
+            self._flat, self.config = candidate, config
+            self.pipeline.reconfigure(config)
+            self._colours = {o.name: o.rgba for o in config.tracker.objects}
+        self.pan_joint = str(changes.get('pan_joint', self.pan_joint))
+        self.tilt_joint = str(changes.get('tilt_joint', self.tilt_joint))
+        self.throttle = float(changes.get('warn_throttle_s', self.throttle))
+        self.get_logger().info(f'parameters set: {", ".join(sorted(changes))}')
+        return SetParametersResult(successful=True)
 
     def on_camera_info(self, side: str, msg: CameraInfo) -> None:
         try:
