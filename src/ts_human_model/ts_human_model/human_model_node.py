@@ -77,8 +77,10 @@ class HumanModelNode(Node):
 
     def __init__(self) -> None:
         super().__init__('human_model')
+        # read only: read once at start (``ros2 param set`` is refused, not silently ignored)
         p = {name: self.declare_parameter(name, default, ParameterDescriptor(
-            description=text)).value for name, (default, text) in _PARAMETERS.items()}
+            description=text, read_only=True)).value
+             for name, (default, text) in _PARAMETERS.items()}
         model = HumanModel(float(p['height_m']), float(p['mass_kg']))
         self.pipeline = HumanModelPipeline(
             model, str(p['marker_map']),

@@ -55,9 +55,10 @@ class PoolNode(Node):
     def __init__(self) -> None:
         super().__init__('pool')
 
+        # read only: read once at start (``ros2 param set`` is refused, not silently ignored)
         def param(name: str, default: object, text: str) -> object:
             return self.declare_parameter(
-                name, default, ParameterDescriptor(description=text)).value
+                name, default, ParameterDescriptor(description=text, read_only=True)).value
 
         dt = float(param('dt', 0.05, 'uniform grid step of the pool (s)'))
         max_gap = float(param('max_gap_s', 1.0,

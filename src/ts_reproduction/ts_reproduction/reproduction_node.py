@@ -59,9 +59,10 @@ class ReproductionNode(Node):
     def __init__(self) -> None:
         super().__init__('reproduction')
 
+        # read only: read once at start (``ros2 param set`` is refused, not silently ignored)
         def param(name: str, default: object, text: str) -> object:
             return self.declare_parameter(
-                name, default, ParameterDescriptor(description=text)).value
+                name, default, ParameterDescriptor(description=text, read_only=True)).value
 
         self.urdf = str(param('urdf', '', 'robot URDF path; empty = TALOS of '
                               'example-robot-data'))

@@ -55,9 +55,10 @@ class SelectorNode(Node):
     def __init__(self) -> None:
         super().__init__('selector')
 
+        # read only: read once at start (``ros2 param set`` is refused, not silently ignored)
         def param(name: str, default: object, text: str) -> object:
             return self.declare_parameter(
-                name, default, ParameterDescriptor(description=text)).value
+                name, default, ParameterDescriptor(description=text, read_only=True)).value
 
         variance = VarianceConfig(
             orientation_length_m=float(param('orientation_length_m', 0.1,
