@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ts_tracker.errors import BagInputError
-from ts_tracker.offline import track_bag
+from ts_tracker.errors import BagInputError, HeadStateError, ImageError
+from ts_tracker.offline import TrackedBag, track_bag
 from ts_tracker.synthetic import write_synthetic_bag
 
 EPOCH = 1_000_000_000_000
@@ -65,3 +65,12 @@ def test_ts_track_cli_evaluates_and_refuses_bad_input(tmp_path) -> None:
                          capture_output=True, text=True, timeout=60, check=False)
     assert bad.returncode == 2
     assert bad.stderr.startswith('ts_track: ') and bad.stderr.count('\n') == 1
+
+
+def test_dropped_inputs_are_counted_by_kind_under_their_first_full_message() -> None:
+    result = TrackedBag()
+    result.count_dropped(HeadStateError('pair at t=1.067 dropped: one head joint state only'))
+    result.count_dropped(HeadStateError('pair at t=2.133 dropped: one head joint state only'))
+    result.count_dropped(ImageError('left image is 320x240 but its camera info says 640x480'))
+    assert result.dropped == {'pair at t=1.067 dropped: one head joint state only': 2,
+                              'left image is 320x240 but its camera info says 640x480': 1}

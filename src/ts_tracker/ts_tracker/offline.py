@@ -9,6 +9,7 @@ is its command line.
 from __future__ import annotations
 
 import math
+import re
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,6 +22,8 @@ from ts_tracker import conversions as conv
 from ts_tracker.camera_model import StereoRig
 from ts_tracker.errors import BagInputError, TrackerError
 from ts_tracker.pipeline import PipelineConfig, PipelineOutput, TrackingPipeline
+
+_NUMBER = re.compile(r'-?\d+(\.\d+)?')
 
 Observation = tuple[NDArray[np.float64], NDArray[np.float64]]
 
@@ -52,7 +55,9 @@ class TrackedBag:
     saliency of every object; ``segments``: demonstrations from ``/demonstration/index``;
     ``ground_truth``: ``/sim/ground_truth`` frames if the bag has them (``ground_truth_scales``:
     their marker extents); ``dropped``: count per
-    reason of inputs that could not be used; ``outputs``: the full pipeline outputs.
+    reason of inputs that could not be used (keyed by the first message of each kind: messages
+    that differ only in their numbers, such as stamps, are one kind); ``outputs``: the full
+    pipeline outputs.
     """
 
     frames: list[tuple[float, dict[str, Observation]]] = field(default_factory=list)
@@ -62,8 +67,15 @@ class TrackedBag:
     ground_truth: list[tuple[float, dict[str, Observation]]] = field(default_factory=list)
     ground_truth_scales: dict[str, NDArray[np.float64]] = field(default_factory=dict)
     dropped: Counter[str] = field(default_factory=Counter)
+    _dropped_kinds: dict[str, str] = field(default_factory=dict, repr=False)
     outputs: list[PipelineOutput] = field(default_factory=list)
     rig: StereoRig | None = None
+
+    def count_dropped(self, err: Exception) -> None:
+        """Count an input dropped for ``err`` under the first message of its kind."""
+        text = str(err)
+        kind = _NUMBER.sub('#', text)
+        self.dropped[self._dropped_kinds.setdefault(kind, text)] += 1
 
     def salient_at(self, t: float) -> str | None:
         """The salient object at time ``t`` (the last decision at or before it)."""
@@ -158,7 +170,7 @@ def track_bag(path: str | Path, config: PipelineConfig | None = None,
                         )
                         outputs = []
                 except TrackerError as err:
-                    result.dropped[str(err).split(':')[0]] += 1
+                    result.count_dropped(err)
                     continue
                 _collect(result, outputs, pipeline, keep_outputs)
             _collect(result, pipeline.flush(), pipeline, keep_outputs)
@@ -172,7 +184,7 @@ def track_bag(path: str | Path, config: PipelineConfig | None = None,
 def _collect(result: TrackedBag, outputs: list[PipelineOutput], pipeline: TrackingPipeline,
              keep: bool) -> None:
     for err in pipeline.take_errors():
-        result.dropped[str(err).split(':')[0]] += 1
+        result.count_dropped(err)
     for out in outputs:
         result.frames.append((out.frame.stamp, out.frame.observations()))
         result.salient.append((out.frame.stamp, out.saliency.salient))
