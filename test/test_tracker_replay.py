@@ -219,6 +219,10 @@ def test_bad_input_is_warned_about_and_dropped(ros_graph) -> None:
         empty = Image()
         empty.header.stamp = conv.seconds_to_stamp(2.2)
         until_logged(lambda: pub['left'].publish(empty), 'empty image')
+        # 5b. images and head states without a stamp (a driver that does not stamp)
+        until_logged(lambda: send_pair(0.0), 'left image has no stamp (header.stamp is 0)')
+        until_logged(lambda: pub['joints'].publish(conv.head_to_joint_state(0.0, 0.0, 0.3)),
+                     'head joint state has no stamp')
         # 6. a good pair is still tracked; the absent colours are named
         for k in range(5):
             pub['joints'].publish(conv.head_to_joint_state(3.0 + 0.1 * k, 0.0, 0.3))

@@ -81,6 +81,10 @@ def test_pair_waits_for_the_head_state_after_its_stamp() -> None:
     pipeline.set_camera('right', rig.right)
     with pytest.raises(ImageError, match='camera info says 640x480'):
         pipeline.add_image('left', 0, left[:10, :10])
+    with pytest.raises(ImageError, match='left image has no stamp'):
+        pipeline.add_image('left', 0, left)
+    with pytest.raises(HeadStateError, match='head joint state has no stamp'):
+        pipeline.add_head_state(0.0, 0.0, 0.3)
     pipeline.add_head_state(0.9, 0.0, 0.3)
     assert pipeline.add_image('left', 1_000_000_000, left) == []
     assert pipeline.add_image('right', 1_000_000_000, right) == []  # head known only to 0.9 s

@@ -157,6 +157,9 @@ class TrackingPipeline:
         """A head joint state; returns the pairs that were waiting for it."""
         if not math.isfinite(stamp):
             raise HeadStateError(f'head state stamp {stamp} is not finite')
+        if stamp <= 0.0:
+            raise HeadStateError('head joint state has no stamp (header.stamp is 0): the head '
+                                 'pose of a pair is found by the capture stamps')
         self._restart_if_back('head', stamp)
         self.head.add(stamp, pan, tilt)
         ready, waiting = [], []
@@ -183,6 +186,9 @@ class TrackingPipeline:
                 f'{side} image is {image.shape[1]}x{image.shape[0]} but its camera info says '
                 f'{camera.width}x{camera.height}'
             )
+        if stamp_ns <= 0:
+            raise ImageError(f'{side} image has no stamp (header.stamp is 0): the views are '
+                             'paired and their head pose found by the capture stamp')
         self._restart_if_back('image', ns_to_seconds(stamp_ns))
         stamp_ns = int(stamp_ns)
         other = 'right' if side == 'left' else 'left'
