@@ -115,11 +115,13 @@ class HeadStateBuffer:
             return self._pan[i - 1], self._tilt[i - 1]
         error = self._interpolation_error(i)
         if error > self.max_error_rad:
+            why = ('no state around them tells how' if math.isinf(error) else
+                   f'its speed changes around them, the interpolation may be {error:.4f} rad '
+                   f'off (more than {self.max_error_rad} rad)')
             raise HeadStateError(
                 f'head joint states at {t0:.3f} and {t1:.3f} s ({t1 - t0:.3f} s apart) do not '
-                f'give the head pose at t={t:.3f}: the head moved and its speed changes '
-                f'around them (or is not known), the interpolation may be {error:.4f} rad off '
-                f'(more than {self.max_error_rad} rad; head states lost?)')
+                f'give the head pose at t={t:.3f}: the head moved '
+                f'{self._change(i - 1, i):.3f} rad between them and {why}; head states lost?')
         w = (t - t0) / (t1 - t0)
         return (
             (1.0 - w) * self._pan[i - 1] + w * self._pan[i],
