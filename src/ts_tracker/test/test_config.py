@@ -8,9 +8,12 @@ import pytest
 
 from ts_tracker.config import (
     CONFIG_DIR,
+    default_parameters,
     gaze_config_from_parameters,
     load_parameters,
+    object_parameters,
     pipeline_config_from_parameters,
+    reconfigured,
 )
 from ts_tracker.errors import ConfigError
 
@@ -54,3 +57,14 @@ def test_missing_section_is_named(tmp_path: Path) -> None:
     path.write_text('other:\n  ros__parameters: {a: 1}\n')
     with pytest.raises(ConfigError, match='no tracker: ros__parameters'):
         load_parameters(path)
+
+
+def test_parameters_set_while_running_are_validated_by_the_same_builder() -> None:
+    flat = {**default_parameters(), **object_parameters()}
+    assert reconfigured(flat, {'warn_throttle_s': 1.0}, pipeline_config_from_parameters) is None
+    candidate, config = reconfigured(flat, {'saliency.window_s': 0.8},
+                                     pipeline_config_from_parameters)
+    assert candidate['saliency.window_s'] == 0.8 and config.saliency.window_s == 0.8
+    assert flat['saliency.window_s'] == 0.6  # the running values untouched
+    with pytest.raises(ConfigError, match='min_area_px'):
+        reconfigured(flat, {'red.min_area_px': -1.0}, pipeline_config_from_parameters)

@@ -259,19 +259,18 @@ class PinholeCamera:
         if model not in DISTORTION_COEFFICIENTS:
             raise CameraInfoError(f'camera info distortion model {model!r} is not supported '
                                   f'(plumb_bob, rational_polynomial)')
-        count = DISTORTION_COEFFICIENTS[model]
-        if d_arr.size > count and np.any(d_arr[count:] != 0.0):
-            raise CameraInfoError(f'{model} takes {count} coefficients, camera info has '
-                                  f'{d_arr.size}')
-        return cls(
-            width=int(width),
-            height=int(height),
-            K=arrays['k'].reshape(3, 3),
-            D=d_arr[:count],
-            R=arrays['r'].reshape(3, 3),
-            P=arrays['p'].reshape(3, 4),
-            distortion_model=model,
-        )
+        try:
+            return cls(
+                width=int(width),
+                height=int(height),
+                K=arrays['k'].reshape(3, 3),
+                D=d_arr,
+                R=arrays['r'].reshape(3, 3),
+                P=arrays['p'].reshape(3, 4),
+                distortion_model=model,
+            )
+        except ValueError as err:  # more coefficients than the model has
+            raise CameraInfoError(f'camera info field d: {err}') from err
 
 
 @dataclass(frozen=True)

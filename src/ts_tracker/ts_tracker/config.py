@@ -7,7 +7,7 @@ are nested under ``<node>: ros__parameters:`` as ROS expects.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import fields
 from pathlib import Path
 from typing import Any
@@ -303,6 +303,24 @@ def plain_value(value: Any) -> Any:
     """A ROS parameter value as the configuration takes it (rclpy gives an array parameter set
     through the parameter service as an array.array)."""
     return value if isinstance(value, (str, bytes, bool, int, float)) else list(value)
+
+
+def reconfigured(flat: Mapping[str, Any], changes: Mapping[str, Any],
+                 build: Callable[[dict[str, Any]], Any]) -> tuple[dict[str, Any], Any] | None:
+    """Parameters set on a running node: ``flat`` with the entries of ``changes`` (values as
+    :func:`plain_value` gives them) it holds replaced, and what ``build`` (e.g.
+    :func:`pipeline_config_from_parameters`) makes of them; None when ``changes`` holds none
+    of them. ConfigError, its message the reason, when ``build`` refuses the values."""
+    held = {k: v for k, v in changes.items() if k in flat}
+    if not held:
+        return None
+    candidate = {**flat, **held}
+    try:
+        return candidate, build(candidate)
+    except ConfigError:
+        raise
+    except (ValueError, TypeError) as err:
+        raise ConfigError(str(err)) from err
 
 
 def load_parameters(path: Path | str, node: str = 'tracker') -> dict[str, Any]:

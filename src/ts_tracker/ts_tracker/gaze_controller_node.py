@@ -26,8 +26,9 @@ from ts_tracker.config import (
     describe,
     gaze_config_from_parameters,
     plain_value,
+    reconfigured,
 )
-from ts_tracker.errors import TrackerError
+from ts_tracker.errors import ConfigError, TrackerError
 from ts_tracker.gaze import GazeController
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -86,15 +87,12 @@ class GazeControllerNode(Node):
         if 'rate_hz' in changes:
             return SetParametersResult(successful=False, reason='rate_hz: set when the '
                                        'gaze controller starts (restart it with the new value)')
-        controlled = {k: v for k, v in changes.items() if k in self._flat}
-        if controlled:
-            candidate = {**self._flat, **controlled}
-            try:
-                config, geometry = gaze_config_from_parameters(candidate)
-            except (TrackerError, ValueError, TypeError) as err:
-                return SetParametersResult(successful=False, reason=str(err))
-            self._flat = candidate
-            self.controller.config, self.controller.geometry = config, geometry
+        try:
+            new = reconfigured(self._flat, changes, gaze_config_from_parameters)
+        except ConfigError as err:
+            return SetParametersResult(successful=False, reason=str(err))
+        if new is not None:
+            self._flat, (self.controller.config, self.controller.geometry) = new
         self.pan_joint = str(changes.get('pan_joint', self.pan_joint))
         self.tilt_joint = str(changes.get('tilt_joint', self.tilt_joint))
         self.throttle = float(changes.get('warn_throttle_s', self.throttle))

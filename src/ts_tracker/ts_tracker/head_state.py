@@ -53,13 +53,6 @@ class HeadStateBuffer:
     def __len__(self) -> int:
         return len(self._t)
 
-    @property
-    def latest(self) -> float:
-        """Stamp of the newest sample (HeadStateError if there is none)."""
-        if not self._t:
-            raise HeadStateError('no head joint state received yet')
-        return self._t[-1]
-
     def add(self, t: float, pan: float, tilt: float) -> None:
         """Add a sample; NaN values raise HeadStateError; out-of-order samples are re-sorted."""
         if not all(math.isfinite(v) for v in (t, pan, tilt)):
@@ -161,12 +154,10 @@ class HeadStateBuffer:
         ts = self._t
         h = ts[i] - ts[i - 1]
         slope = self._slopes(i - 1, i)
-        error = math.inf
+        errors = []
         for a, b in ((i - 2, i - 1), (i, i + 1)):
-            if a < 0 or b >= len(ts):
-                continue
-            neighbour = self._slopes(a, b)
-            change = max(abs(neighbour[0] - slope[0]), abs(neighbour[1] - slope[1]))
-            error = max(0.0 if math.isinf(error) else error,
-                        change * h * h / (4.0 * (h + ts[b] - ts[a])))
-        return error
+            if a >= 0 and b < len(ts):
+                neighbour = self._slopes(a, b)
+                change = max(abs(neighbour[0] - slope[0]), abs(neighbour[1] - slope[1]))
+                errors.append(change * h * h / (4.0 * (h + ts[b] - ts[a])))
+        return max(errors, default=math.inf)

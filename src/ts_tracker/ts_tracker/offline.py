@@ -67,7 +67,7 @@ class TrackedBag:
     ground_truth: list[tuple[float, dict[str, Observation]]] = field(default_factory=list)
     ground_truth_scales: dict[str, NDArray[np.float64]] = field(default_factory=dict)
     dropped: Counter[str] = field(default_factory=Counter)
-    _dropped_kinds: dict[str, str] = field(default_factory=dict, repr=False)
+    _dropped_kinds: dict[str, str] = field(default_factory=dict, init=False, repr=False)
     outputs: list[PipelineOutput] = field(default_factory=list)
     rig: StereoRig | None = None
 

@@ -73,9 +73,7 @@ class TrackingPipeline:
 
     def __init__(self, config: PipelineConfig | None = None) -> None:
         self.config = config or PipelineConfig()
-        self.head = HeadStateBuffer(self.config.head_horizon_s,
-                                    self.config.max_head_extrapolation_s,
-                                    self.config.max_head_error_rad)
+        self.head = self._head_buffer()
         self.saliency = SaliencyEstimator(self.config.saliency)
         self._cameras: dict[str, PinholeCamera] = {}
         self._tracker: StereoTracker | None = None
@@ -86,6 +84,10 @@ class TrackingPipeline:
         # newest stamp (s) of the images and of the head states
         self._newest = {'image': -math.inf, 'head': -math.inf}
         self.restarts = 0  # times the stamps jumped back and the pipeline started over
+
+    def _head_buffer(self) -> HeadStateBuffer:
+        return HeadStateBuffer(self.config.head_horizon_s, self.config.max_head_extrapolation_s,
+                               self.config.max_head_error_rad)
 
     def _restart_if_back(self, stream: str, stamp: float) -> None:
         """Start over (head states, waiting views and pairs, the tracker's and the saliency's
@@ -99,9 +101,7 @@ class TrackingPipeline:
         if stamp >= newest - self.config.pair_timeout_s:
             self._newest[stream] = max(newest, stamp)
             return
-        self.head = HeadStateBuffer(self.config.head_horizon_s,
-                                    self.config.max_head_extrapolation_s,
-                                    self.config.max_head_error_rad)
+        self.head = self._head_buffer()
         for waiting in self._views.values():
             waiting.clear()
         self._pending.clear()
@@ -248,9 +248,6 @@ class TrackingPipeline:
         """Track every waiting pair with the head states there are (end of a bag)."""
         pending, self._pending = self._pending, []
         return [out for p in pending if (out := self._track(*p)) is not None]
-
-    def head_latest(self) -> float:
-        return self.head.latest
 
     def _track(self, stamp_ns: int, left: NDArray[np.uint8],
                right: NDArray[np.uint8]) -> PipelineOutput | None:

@@ -31,8 +31,9 @@ from ts_tracker.config import (
     object_parameters,
     pipeline_config_from_parameters,
     plain_value,
+    reconfigured,
 )
-from ts_tracker.errors import TrackerError
+from ts_tracker.errors import ConfigError, TrackerError
 from ts_tracker.pipeline import PipelineOutput, TrackingPipeline
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -169,16 +170,14 @@ class TrackerNode(Node):
             return SetParametersResult(
                 successful=False, reason=f'{", ".join(fixed)}: set when the tracker starts '
                                          '(restart it with the new value)')
-        tracked = {k: v for k, v in changes.items() if k in self._flat}
-        if tracked:
-            candidate = {**self._flat, **tracked}
-            try:
-                config = pipeline_config_from_parameters(candidate)
-            except (TrackerError, ValueError, TypeError) as err:
-                return SetParametersResult(successful=False, reason=str(err))
-            self._flat, self.config = candidate, config
-            self.pipeline.reconfigure(config)
-            self._colours = {o.name: o.rgba for o in config.tracker.objects}
+        try:
+            new = reconfigured(self._flat, changes, pipeline_config_from_parameters)
+        except ConfigError as err:
+            return SetParametersResult(successful=False, reason=str(err))
+        if new is not None:
+            self._flat, self.config = new
+            self.pipeline.reconfigure(self.config)
+            self._colours = {o.name: o.rgba for o in self.config.tracker.objects}
         self.pan_joint = str(changes.get('pan_joint', self.pan_joint))
         self.tilt_joint = str(changes.get('tilt_joint', self.tilt_joint))
         self.throttle = float(changes.get('warn_throttle_s', self.throttle))
@@ -207,7 +206,8 @@ class TrackerNode(Node):
             image = conv.image_to_bgr(msg) if transport == 'raw' else conv.compressed_to_bgr(msg)
             stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
             self.check_skipped(side, stamp_ns)
-            if self._arrival and stamp_ns < max(self._arrival) - 1_000_000_000:
+            jump_ns = self.pipeline.config.pair_timeout_s * 1e9  # the pipeline's restart rule
+            if self._arrival and stamp_ns < max(self._arrival) - jump_ns:
                 self._arrival.clear()  # stamps jumped back (a bag restarted): a new stream
                 self._rate_ref = None
             self._arrival.setdefault(stamp_ns, time.monotonic())
