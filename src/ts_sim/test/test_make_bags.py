@@ -75,6 +75,17 @@ def test_bags_are_deterministic(small_bag: Path, tmp_path: Path) -> None:
     assert _digest(again) == _digest(small_bag)
 
 
+def test_cli_writes_full_resolution_chroma_on_request(tmp_path: Path) -> None:
+    assert main(['--out', str(tmp_path), '--scenario', 'place', '--rate', '2', '--demos', '1',
+                 '--chroma', '444']) == 0
+    with open_bag(tmp_path / 'place') as bag:
+        msg = next(m for c, _, m in bag.messages(['/stereo/left/image_raw/compressed']))
+    data = bytes(msg.data)
+    # the start-of-frame segment's luma sampling factor: 0x11 is 4:4:4 (4:2:0 has 0x22)
+    sof = next(i for i in range(2, len(data) - 1) if data[i] == 0xFF and data[i + 1] == 0xC0)
+    assert data[sof + 11] == 0x11
+
+
 def test_cli_bad_input_is_one_line_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     assert main(['--out', str(tmp_path / 'missing')]) == 2
     err = capsys.readouterr().err.strip().splitlines()

@@ -15,6 +15,7 @@ from ts_sim.scenario import Scenario
 from ts_sim.world import WorldState
 from ts_tracker.conversions import (
     DEFAULT_COLOURS,
+    JPEG_CHROMA_SUBSAMPLING,
     bgr_to_compressed,
     bgr_to_image,
     camera_to_camera_info,
@@ -25,6 +26,7 @@ from ts_tracker.conversions import (
 )
 
 __all__ = [
+    'JPEG_CHROMA_SUBSAMPLING',
     'bgr_to_compressed',
     'bgr_to_image',
     'camera_to_camera_info',

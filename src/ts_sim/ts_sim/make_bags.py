@@ -6,7 +6,8 @@ the scenario file as ``scenario.yaml``. The head follows the in-sim gaze (``ts_s
 through the velocity limited neck, so the cameras move while the teacher demonstrates.
 Everything is seeded: the same arguments give byte-identical bags.
 
-    make_bags [--out bags] [--scenario NAME ...] [--seed 7] [--rate 15] [--quality 75] [--force]
+    make_bags [--out bags] [--scenario NAME ...] [--seed 7] [--rate 15] [--quality 75]
+              [--chroma 420|444] [--force]
 """
 
 from __future__ import annotations
@@ -70,6 +71,7 @@ def write_scenario_bag(
     seed: int = 7,
     rate_hz: float | None = None,
     jpeg_quality: int = 75,
+    jpeg_chroma: str = '420',
     n_demonstrations: int | None = None,
     noise_sigma: float = 1.5,
 ) -> BagSummary:
@@ -112,7 +114,7 @@ def write_scenario_bag(
                         info.header.stamp = stamp
                         bag.write(f'/stereo/{side}/camera_info', _ns(ts), info)
                         image = conv.bgr_to_compressed(views[side].image, stamp, frame,
-                                                       jpeg_quality)
+                                                       jpeg_quality, jpeg_chroma)
                         bag.write(f'/stereo/{side}/image_raw/compressed', _ns(ts), image)
                     bag.write('/sim/ground_truth', _ns(ts),
                               conv.ground_truth_markers(stamp, state, scenario))
@@ -181,6 +183,8 @@ class _DeterministicWriter:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from ts_sim.conversions import JPEG_CHROMA_SUBSAMPLING
+
     parser = argparse.ArgumentParser(
         prog='make_bags', description='Write the simulated scenario bags (rosbag2 MCAP).'
     )
@@ -191,6 +195,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--seed', type=int, default=7, help='run seed (default 7)')
     parser.add_argument('--rate', type=float, default=None, help='image rate in Hz')
     parser.add_argument('--quality', type=int, default=75, help='JPEG quality 1-100')
+    parser.add_argument('--chroma', default='420', choices=JPEG_CHROMA_SUBSAMPLING,
+                        help="JPEG chroma subsampling: 420 (default, as camera drivers and "
+                             "compressed_image_transport write) or 444 (full-resolution chroma)")
     parser.add_argument('--demos', type=int, default=None, help='number of demonstrations')
     parser.add_argument('--force', action='store_true', help='replace existing bag folders')
     args = parser.parse_args(argv)
@@ -210,7 +217,8 @@ def main(argv: list[str] | None = None) -> int:
                     raise SimError(f'{target} exists; pass --force to replace it')
                 shutil.rmtree(target)
             summary = write_scenario_bag(scenario, target, seed=args.seed, rate_hz=args.rate,
-                                         jpeg_quality=args.quality, n_demonstrations=args.demos)
+                                         jpeg_quality=args.quality, jpeg_chroma=args.chroma,
+                                         n_demonstrations=args.demos)
             print(f'{summary.scenario}: {summary.path} {summary.frames} frames, '
                   f'{summary.duration_s:.1f} s, {summary.size_bytes / 1e6:.2f} MB, '
                   f'written in {summary.seconds:.1f} s', flush=True)

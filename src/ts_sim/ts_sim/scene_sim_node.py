@@ -56,6 +56,8 @@ PARAMETERS: dict[str, tuple[object, str]] = {
     'publish_raw': (True, 'publish sensor_msgs/Image on /stereo/*/image_raw'),
     'publish_compressed': (True, 'publish JPEG on /stereo/*/image_raw/compressed'),
     'jpeg_quality': (75, 'JPEG quality of the compressed images, 1-100'),
+    'jpeg_chroma': ('420', 'JPEG chroma subsampling of the compressed images: 420 (as camera '
+                           'drivers write) or 444 (full-resolution chroma)'),
     'noise_sigma': (1.5, 'standard deviation of the Gaussian sensor noise, grey levels'),
     'publish_clock': (True, 'publish simulated time on /clock (for nodes with use_sim_time)'),
     'internal_gaze': (False, 'drive the head by the in-sim gaze instead of the commands'),
@@ -91,6 +93,10 @@ class SceneSimNode(Node):
         self.publish_raw = bool(p['publish_raw'])
         self.publish_compressed = bool(p['publish_compressed'])
         self.jpeg_quality = int(p['jpeg_quality'])
+        self.jpeg_chroma = str(p['jpeg_chroma'])
+        if self.jpeg_chroma not in conv.JPEG_CHROMA_SUBSAMPLING:
+            raise SimError(f"jpeg_chroma must be one of {', '.join(conv.JPEG_CHROMA_SUBSAMPLING)}, "
+                           f'got {self.jpeg_chroma!r}')
         self.internal_gaze = bool(p['internal_gaze'])
         self.loop = bool(p['loop'])
         self.publish_clock = bool(p['publish_clock'])
@@ -185,7 +191,8 @@ class SceneSimNode(Node):
                     self.pub_raw[side].publish(conv.bgr_to_image(image, stamp, frame))
                 if self.publish_compressed:
                     self.pub_jpeg[side].publish(
-                        conv.bgr_to_compressed(image, stamp, frame, self.jpeg_quality))
+                        conv.bgr_to_compressed(image, stamp, frame, self.jpeg_quality,
+                                               self.jpeg_chroma))
             self.pub_truth.publish(conv.ground_truth_markers(stamp, state, self.scenario))
         neck.step(self.dt)
         self.sim_t += self.dt

@@ -86,6 +86,36 @@ def test_compressed_round_trip() -> None:
     assert np.abs(out.astype(int) - bgr).max() < 6
 
 
+def jpeg_sampling_factors(data: bytes) -> list[int]:
+    """The (horizontal << 4 | vertical) sampling factor of each component in a baseline or
+    progressive JPEG's start-of-frame segment."""
+    i = 2
+    while i < len(data):
+        marker, length = data[i + 1], int.from_bytes(data[i + 2:i + 4], 'big')
+        if marker in (0xC0, 0xC1, 0xC2):
+            count = data[i + 9]
+            return [data[i + 11 + 3 * k] for k in range(count)]
+        i += 2 + length
+    raise AssertionError('no start-of-frame segment')
+
+
+def test_compressed_chroma_subsampling() -> None:
+    # 4:2:0: luma sampled 2x2 per chroma sample; 4:4:4: all at full resolution
+    bgr = np.random.default_rng(0).integers(0, 256, (48, 64, 3), dtype=np.uint8)
+    assert jpeg_sampling_factors(bytes(conv.bgr_to_compressed(bgr, 0.0, 'c').data)) == [
+        0x22, 0x11, 0x11]
+    full = conv.bgr_to_compressed(bgr, 0.0, 'c', 90, '444')
+    assert jpeg_sampling_factors(bytes(full.data)) == [0x11, 0x11, 0x11]
+    # full-resolution chroma keeps a 1 px colour stripe's hue where 4:2:0 spreads it
+    stripes = np.full((48, 64, 3), 128, np.uint8)
+    stripes[:, 31] = (0, 0, 255)
+    errors = [np.abs(conv.compressed_to_bgr(conv.bgr_to_compressed(stripes, 0.0, 'c', 90, c))
+                     .astype(int) - stripes)[:, 31].mean() for c in ('420', '444')]
+    assert errors[1] < 0.5 * errors[0]
+    with pytest.raises(ImageError, match="one of 420, 444, got '422'"):
+        conv.bgr_to_compressed(bgr, 0.0, 'c', 90, '422')
+
+
 def test_camera_info_round_trip_and_missing_values() -> None:
     rig = StereoRig.default()
     msg = conv.camera_to_camera_info(rig.right, 'camera_right', 3.0)

@@ -203,11 +203,24 @@ def bgr_to_image(image: NDArray[np.uint8], stamp: float | Time, frame_id: str) -
     return msg
 
 
+# JPEG chroma subsampling: 4:2:0 (OpenCV's and libjpeg's default, what camera drivers and
+# compressed_image_transport produce) or 4:4:4 (chroma at full resolution)
+JPEG_CHROMA_SUBSAMPLING = ('420', '444')
+
+
 def bgr_to_compressed(
-    image: NDArray[np.uint8], stamp: float | Time, frame_id: str, quality: int = 90
+    image: NDArray[np.uint8], stamp: float | Time, frame_id: str, quality: int = 90,
+    chroma: str = '420',
 ) -> CompressedImage:
-    """(H, W, 3) uint8 BGR array -> JPEG sensor_msgs/CompressedImage."""
-    ok, buf = cv2.imencode('.jpg', image, [cv2.IMWRITE_JPEG_QUALITY, int(quality)])
+    """(H, W, 3) uint8 BGR array -> JPEG sensor_msgs/CompressedImage with ``chroma`` one of
+    :data:`JPEG_CHROMA_SUBSAMPLING`."""
+    params = [cv2.IMWRITE_JPEG_QUALITY, int(quality)]
+    if chroma == '444':
+        params += [cv2.IMWRITE_JPEG_SAMPLING_FACTOR, cv2.IMWRITE_JPEG_SAMPLING_FACTOR_444]
+    elif chroma != '420':
+        raise ImageError(f'JPEG chroma subsampling must be one of '
+                         f'{", ".join(JPEG_CHROMA_SUBSAMPLING)}, got {chroma!r}')
+    ok, buf = cv2.imencode('.jpg', image, params)
     if not ok:
         raise ImageError('JPEG encoding failed')
     stamp_msg = stamp if isinstance(stamp, Time) else seconds_to_stamp(float(stamp))
