@@ -26,6 +26,7 @@ import sys
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -211,7 +212,7 @@ def main(args: list[str] | None = None) -> None:
         # (ros/joint_state_publisher#117): the same shutdown, unless the context is up
         if rclpy.ok():
             raise
-    except HumanModelError as err:  # bad parameters (height, mass, marker map)
+    except (HumanModelError, ParameterException) as err:  # bad parameters: one line, exit 2
         sys.stderr.write(f'human_model: {err}\n')
         raise SystemExit(2) from None
     finally:

@@ -15,10 +15,12 @@ keeps running.
 from __future__ import annotations
 
 import bisect
+import sys
 import time
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -271,8 +273,9 @@ class PoolNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     rclpy.init(args=args)
-    node = PoolNode()
+    node = None
     try:
+        node = PoolNode()
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -281,8 +284,12 @@ def main(args: list[str] | None = None) -> None:
         # (ros/joint_state_publisher#117): the same shutdown, unless the context is up
         if rclpy.ok():
             raise
+    except ParameterException as err:  # a parameter of the wrong type: one line, exit 2
+        sys.stderr.write(f'pool: {err}\n')
+        raise SystemExit(2) from None
     finally:
-        node.destroy_node()
+        if node is not None:
+            node.destroy_node()
         rclpy.try_shutdown()
 
 

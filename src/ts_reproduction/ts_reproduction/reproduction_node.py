@@ -10,11 +10,13 @@ object moved by more than ``replan_threshold_m``. All science is in the core mod
 
 from __future__ import annotations
 
+import sys
 import time
 
 import numpy as np
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -238,8 +240,9 @@ class ReproductionNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     rclpy.init(args=args)
-    node = ReproductionNode()
+    node = None
     try:
+        node = ReproductionNode()
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -248,8 +251,12 @@ def main(args: list[str] | None = None) -> None:
         # (ros/joint_state_publisher#117): the same shutdown, unless the context is up
         if rclpy.ok():
             raise
+    except ParameterException as err:  # a parameter of the wrong type: one line, exit 2
+        sys.stderr.write(f'reproduction: {err}\n')
+        raise SystemExit(2) from None
     finally:
-        node.destroy_node()
+        if node is not None:
+            node.destroy_node()
         rclpy.try_shutdown()
 
 

@@ -19,10 +19,12 @@ runs ``ts_selector.selection.select`` and publishes ``/task_space_selector/score
 from __future__ import annotations
 
 import hashlib
+import sys
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -287,8 +289,9 @@ class SelectorNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     rclpy.init(args=args)
-    node = SelectorNode()
+    node = None
     try:
+        node = SelectorNode()
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -297,8 +300,12 @@ def main(args: list[str] | None = None) -> None:
         # (ros/joint_state_publisher#117): the same shutdown, unless the context is up
         if rclpy.ok():
             raise
+    except ParameterException as err:  # a parameter of the wrong type: one line, exit 2
+        sys.stderr.write(f'selector: {err}\n')
+        raise SystemExit(2) from None
     finally:
-        node.destroy_node()
+        if node is not None:
+            node.destroy_node()
         rclpy.try_shutdown()
 
 

@@ -11,7 +11,7 @@ scene_sim:
     publish_raw: true
     publish_compressed: true
     jpeg_quality: 75
-    jpeg_chroma: '420'
+    jpeg_chroma: 420
     noise_sigma: 1.5
     publish_clock: true
     internal_gaze: false

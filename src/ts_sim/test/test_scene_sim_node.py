@@ -93,3 +93,11 @@ def test_unknown_scenario_exits_2_with_one_line(ros_graph) -> None:
     lines = [ln for ln in result.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1 and 'no_such_scenario' in lines[0] and 'not found' in lines[0]
     assert 'Traceback' not in result.stdout + result.stderr
+
+
+def test_unknown_jpeg_chroma_exits_2_with_one_line(ros_graph) -> None:
+    result = ros_graph.run('scene_sim', '--ros-args', '-p', 'jpeg_chroma:=422', timeout=30)
+    assert result.returncode == 2
+    lines = [ln for ln in result.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and 'jpeg_chroma must be one of 420, 444' in lines[0]
+    assert 'Traceback' not in result.stdout + result.stderr

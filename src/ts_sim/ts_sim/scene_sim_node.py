@@ -15,6 +15,7 @@ import sys
 import numpy as np
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -56,7 +57,7 @@ PARAMETERS: dict[str, tuple[object, str]] = {
     'publish_raw': (True, 'publish sensor_msgs/Image on /stereo/*/image_raw'),
     'publish_compressed': (True, 'publish JPEG on /stereo/*/image_raw/compressed'),
     'jpeg_quality': (75, 'JPEG quality of the compressed images, 1-100'),
-    'jpeg_chroma': ('420', 'JPEG chroma subsampling of the compressed images: 420 (as camera '
+    'jpeg_chroma': (420, 'JPEG chroma subsampling of the compressed images: 420 (as camera '
                            'drivers write) or 444 (full-resolution chroma)'),
     'noise_sigma': (1.5, 'standard deviation of the Gaussian sensor noise, grey levels'),
     'publish_clock': (True, 'publish simulated time on /clock (for nodes with use_sim_time)'),
@@ -96,7 +97,7 @@ class SceneSimNode(Node):
         self.jpeg_chroma = str(p['jpeg_chroma'])
         if self.jpeg_chroma not in conv.JPEG_CHROMA_SUBSAMPLING:
             raise SimError(f"jpeg_chroma must be one of {', '.join(conv.JPEG_CHROMA_SUBSAMPLING)}, "
-                           f'got {self.jpeg_chroma!r}')
+                           f'got {self.jpeg_chroma}')
         self.internal_gaze = bool(p['internal_gaze'])
         self.loop = bool(p['loop'])
         self.publish_clock = bool(p['publish_clock'])
@@ -212,7 +213,7 @@ def main(args: list[str] | None = None) -> None:
         # (ros/joint_state_publisher#117): the same shutdown, unless the context is up
         if rclpy.ok():
             raise
-    except SimError as err:
+    except (SimError, ParameterException) as err:  # bad parameters: one line, exit 2
         print(f'scene_sim: {err}', file=sys.stderr, flush=True)
         raise SystemExit(2) from None
     finally:

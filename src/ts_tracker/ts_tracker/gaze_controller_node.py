@@ -12,6 +12,7 @@ import time
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -127,7 +128,7 @@ class GazeControllerNode(Node):
         try:
             _, pan, tilt = conv.joint_state_to_head(msg, self.pan_joint, self.tilt_joint)
             self.controller.set_head_state(pan, tilt)
-        except TrackerError as err:
+        except (TrackerError, ParameterException) as err:  # bad parameters: one line, exit 2
             self.warn('head', f'head joint state dropped: {err}')
 
     def on_timer(self) -> None:
@@ -149,7 +150,7 @@ def main(args: list[str] | None = None) -> None:
         # (ros/joint_state_publisher#117): the same shutdown, unless the context is up
         if rclpy.ok():
             raise
-    except TrackerError as err:
+    except (TrackerError, ParameterException) as err:  # bad parameters: one line, exit 2
         sys.stderr.write(f'gaze_controller: {err}\n')
         if node is not None:
             node.destroy_node()

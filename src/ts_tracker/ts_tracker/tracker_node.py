@@ -16,6 +16,7 @@ from typing import Any
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -305,7 +306,7 @@ def main(args: list[str] | None = None) -> None:
         # (ros/joint_state_publisher#117): the same shutdown, unless the context is up
         if rclpy.ok():
             raise
-    except TrackerError as err:  # bad parameters: one line, exit code 2
+    except (TrackerError, ParameterException) as err:  # bad parameters: one line, exit 2
         sys.stderr.write(f'tracker: {err}\n')
         if node is not None:
             node.destroy_node()
