@@ -1,5 +1,6 @@
-"""A parameter given with the wrong type (``-p rate_hz:=30`` for a DOUBLE) stops every node with
-one line that names it and exit code 2, not rclpy's traceback."""
+"""Parameters refused at start stop a node with one line that names them and exit code 2, not a
+traceback: a wrong type (``-p rate_hz:=30`` for a DOUBLE), a parameter file that cannot be read,
+and (the tracker) an object without a colour range."""
 
 from __future__ import annotations
 
@@ -25,3 +26,29 @@ def test_an_integer_for_a_double_parameter_is_one_line_exit_2(ros_graph, executa
     assert lines[0].startswith(f'{executable}: ') and f"'{parameter}'" in lines[0]
     assert "of type 'INTEGER', expecting type 'DOUBLE'" in lines[0]
     assert 'Traceback' not in result.stdout + result.stderr
+
+
+NODES = ('tracker', 'gaze_controller', 'scene_sim', 'pool', 'selector', 'human_model',
+         'reproduction')
+
+
+@pytest.mark.timeout(60)
+@pytest.mark.parametrize('executable', NODES)
+def test_a_missing_parameter_file_is_one_line_exit_2(ros_graph, tmp_path, executable) -> None:
+    missing = tmp_path / 'no_such_params.yaml'
+    result = ros_graph.run(executable, '--ros-args', '--params-file', str(missing), timeout=45)
+    assert result.returncode == 2, result.stderr
+    # rcl logs its own "[ERROR] ... Failed to parse global arguments" before ours
+    ours = [ln for ln in result.stderr.splitlines() if ln.startswith(f'{executable}: ')]
+    assert len(ours) == 1 and str(missing) in ours[0], result.stderr
+    assert 'Traceback' not in result.stdout + result.stderr
+
+
+@pytest.mark.timeout(60)
+def test_an_object_without_a_colour_range_is_refused(ros_graph) -> None:
+    # before, a colour of its own got the range H, S, V = 0..0 and tracked black pixels
+    result = ros_graph.run('tracker', '--ros-args', '-p', 'objects:=[purple]', timeout=45)
+    lines = [ln for ln in result.stderr.splitlines() if ln.strip()]
+    assert result.returncode == 2, result.stderr
+    assert lines == ["tracker: object 'purple' has no purple.hsv_ranges parameter (6 integers "
+                     "per range: H, S, V low, then high; H 0-179)"]

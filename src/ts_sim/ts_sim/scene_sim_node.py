@@ -201,7 +201,11 @@ class SceneSimNode(Node):
 
 
 def main(args: list[str] | None = None) -> None:
-    rclpy.init(args=args)
+    try:
+        rclpy.init(args=args)
+    except RuntimeError as err:  # an unreadable --params-file, a malformed -p: rcl says which
+        sys.stderr.write(f'scene_sim: {err}\n')
+        raise SystemExit(2) from None
     node = None
     try:
         node = SceneSimNode()

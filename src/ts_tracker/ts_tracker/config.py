@@ -232,7 +232,9 @@ def objects_from_parameters(flat: Mapping[str, Any]) -> tuple[ObjectColour, ...]
                 return flat[full]
             if full in defaults:
                 return defaults[full]
-            raise ConfigError(f'object {name!r} has no {full} parameter')
+            hint = (' (6 integers per range: H, S, V low, then high; H 0-179)'
+                    if key == 'hsv_ranges' else '')
+            raise ConfigError(f'object {name!r} has no {full} parameter{hint}')
 
         values = [int(v) for v in get('hsv_ranges')]
         if not values or len(values) % 6:

@@ -138,7 +138,11 @@ class GazeControllerNode(Node):
 
 
 def main(args: list[str] | None = None) -> None:
-    rclpy.init(args=args)
+    try:
+        rclpy.init(args=args)
+    except RuntimeError as err:  # an unreadable --params-file, a malformed -p: rcl says which
+        sys.stderr.write(f'gaze_controller: {err}\n')
+        raise SystemExit(2) from None
     node = None
     try:
         node = GazeControllerNode()

@@ -87,11 +87,18 @@ class TrackerNode(Node):
                 full = f'{obj}.{key}'
                 default = defaults.get(full)
                 descriptor = ParameterDescriptor(description=describe(full))
+                if default is None and key == 'hsv_ranges':
+                    # a colour of its own has no default range: without one the configuration
+                    # refuses it, as offline (a made-up range would track something else)
+                    value = self.declare_parameter(full, Parameter.Type.INTEGER_ARRAY,
+                                                   descriptor).value
+                    if value is not None:
+                        flat[full] = value
+                    continue
                 if default is None:
-                    default = {'hsv_ranges': [0, 0, 0, 0, 0, 0], 'min_area_px': 40.0,
-                               'max_area_px': 80000.0, 'min_elongation': 2.0,
-                               'rgba': [0.5, 0.5, 0.5, 1.0], 'shape': 'none',
-                               'size_m': [0.0, 0.0, 0.0],
+                    default = {'min_area_px': 40.0, 'max_area_px': 80000.0,
+                               'min_elongation': 2.0, 'rgba': [0.5, 0.5, 0.5, 1.0],
+                               'shape': 'none', 'size_m': [0.0, 0.0, 0.0],
                                'profile': [1.0, 0.0, 1.0, 1.0]}[key]
                 flat[full] = self.declare_parameter(full, default, descriptor).value
         self.config = pipeline_config_from_parameters(flat)
@@ -294,7 +301,11 @@ class TrackerNode(Node):
 
 
 def main(args: list[str] | None = None) -> None:
-    rclpy.init(args=args)
+    try:
+        rclpy.init(args=args)
+    except RuntimeError as err:  # an unreadable --params-file, a malformed -p: rcl says which
+        sys.stderr.write(f'tracker: {err}\n')
+        raise SystemExit(2) from None
     node = None
     try:
         node = TrackerNode()
