@@ -52,3 +52,15 @@ def test_an_object_without_a_colour_range_is_refused(ros_graph) -> None:
     assert result.returncode == 2, result.stderr
     assert lines == ["tracker: object 'purple' has no purple.hsv_ranges parameter (6 integers "
                      "per range: H, S, V low, then high; H 0-179)"]
+
+
+@pytest.mark.timeout(60)
+@pytest.mark.parametrize('executable', ['tracker', 'gaze_controller'])
+def test_joint_names_and_throttle_are_checked_at_start(ros_graph, executable) -> None:
+    # before, a pan_joint equal to tilt_joint (or empty) was accepted and every head state was
+    # read wrongly or dropped
+    result = ros_graph.run(executable, '--ros-args', '-p', 'pan_joint:=head_tilt', timeout=45)
+    lines = [ln for ln in result.stderr.splitlines() if ln.strip()]
+    assert result.returncode == 2, result.stderr
+    assert lines == [f"{executable}: pan_joint and tilt_joint must be two different joint "
+                     "names, got 'head_tilt' and 'head_tilt'"]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import pytest
@@ -11,6 +12,7 @@ from ts_tracker.config import (
     default_parameters,
     gaze_config_from_parameters,
     load_parameters,
+    node_settings,
     object_parameters,
     pipeline_config_from_parameters,
     reconfigured,
@@ -68,3 +70,13 @@ def test_parameters_set_while_running_are_validated_by_the_same_builder() -> Non
     assert flat['saliency.window_s'] == 0.6  # the running values untouched
     with pytest.raises(ConfigError, match='min_area_px'):
         reconfigured(flat, {'red.min_area_px': -1.0}, pipeline_config_from_parameters)
+
+
+def test_node_settings_are_checked() -> None:
+    assert node_settings('pan', 'tilt', 0) == ('pan', 'tilt', 0.0)
+    for args, text in ((('pan', 'pan', 1.0), 'two different joint names'),
+                       (('', 'tilt', 1.0), 'two different joint names'),
+                       (('pan', 'tilt', -1.0), 'warn_throttle_s must be finite and >= 0'),
+                       (('pan', 'tilt', math.nan), 'warn_throttle_s must be finite')):
+        with pytest.raises(ConfigError, match=text):
+            node_settings(*args)

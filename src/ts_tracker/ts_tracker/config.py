@@ -7,6 +7,7 @@ are nested under ``<node>: ros__parameters:`` as ROS expects.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import fields
 from pathlib import Path
@@ -305,6 +306,29 @@ def plain_value(value: Any) -> Any:
     """A ROS parameter value as the configuration takes it (rclpy gives an array parameter set
     through the parameter service as an array.array)."""
     return value if isinstance(value, (str, bytes, bool, int, float)) else list(value)
+
+
+# the settings of the tracker and gaze controller nodes that are not the pipeline's: the head
+# joint names and the warning throttle
+NODE_SETTINGS = {
+    'pan_joint': ('head_pan', 'name of the pan joint in /head/joint_states'),
+    'tilt_joint': ('head_tilt', 'name of the tilt joint in /head/joint_states'),
+    'warn_throttle_s': (2.0, 'at most one warning per problem in this many seconds'),
+}
+
+
+def node_settings(pan_joint: Any, tilt_joint: Any, warn_throttle_s: Any
+                  ) -> tuple[str, str, float]:
+    """The tracker's and the gaze controller's own settings (:data:`NODE_SETTINGS`), checked:
+    two different, non-empty joint names (a name no joint state has drops every head state) and
+    a throttle period >= 0 s."""
+    pan, tilt, throttle = str(pan_joint), str(tilt_joint), float(warn_throttle_s)
+    if not pan or not tilt or pan == tilt:
+        raise ConfigError(f'pan_joint and tilt_joint must be two different joint names, got '
+                          f'{pan!r} and {tilt!r}')
+    if not (math.isfinite(throttle) and throttle >= 0.0):
+        raise ConfigError(f'warn_throttle_s must be finite and >= 0, got {throttle}')
+    return pan, tilt, throttle
 
 
 def reconfigured(flat: Mapping[str, Any], changes: Mapping[str, Any],

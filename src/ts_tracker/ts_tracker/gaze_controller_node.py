@@ -23,9 +23,11 @@ from visualization_msgs.msg import MarkerArray
 
 from ts_tracker import conversions as conv
 from ts_tracker.config import (
+    NODE_SETTINGS,
     default_parameters,
     describe,
     gaze_config_from_parameters,
+    node_settings,
     plain_value,
     reconfigured,
 )
@@ -43,9 +45,7 @@ SENSOR = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT,
 
 NODE_PARAMETERS = {
     'rate_hz': (30.0, 'command rate (Hz)'),
-    'pan_joint': ('head_pan', 'name of the pan joint in /head/joint_states'),
-    'tilt_joint': ('head_tilt', 'name of the tilt joint in /head/joint_states'),
-    'warn_throttle_s': (2.0, 'at most one warning per problem in this many seconds'),
+    **NODE_SETTINGS,
 }
 
 
@@ -66,9 +66,9 @@ class GazeControllerNode(Node):
         if not rate > 0.0:
             raise TrackerError(f'rate_hz must be > 0, got {rate}')
         self.dt = 1.0 / rate
-        self.pan_joint = str(self.get_parameter('pan_joint').value)
-        self.tilt_joint = str(self.get_parameter('tilt_joint').value)
-        self.throttle = float(self.get_parameter('warn_throttle_s').value)
+        self.pan_joint, self.tilt_joint, self.throttle = node_settings(
+            self.get_parameter('pan_joint').value, self.get_parameter('tilt_joint').value,
+            self.get_parameter('warn_throttle_s').value)
         self._last_warn: dict[str, float] = {}
         self.salient: str | None = None
         self.pub = self.create_publisher(Float64MultiArray, '/head_controller/commands',
@@ -90,13 +90,14 @@ class GazeControllerNode(Node):
                                        'gaze controller starts (restart it with the new value)')
         try:
             new = reconfigured(self._flat, changes, gaze_config_from_parameters)
+            settings = node_settings(changes.get('pan_joint', self.pan_joint),
+                                     changes.get('tilt_joint', self.tilt_joint),
+                                     changes.get('warn_throttle_s', self.throttle))
         except ConfigError as err:
             return SetParametersResult(successful=False, reason=str(err))
         if new is not None:
             self._flat, (self.controller.config, self.controller.geometry) = new
-        self.pan_joint = str(changes.get('pan_joint', self.pan_joint))
-        self.tilt_joint = str(changes.get('tilt_joint', self.tilt_joint))
-        self.throttle = float(changes.get('warn_throttle_s', self.throttle))
+        self.pan_joint, self.tilt_joint, self.throttle = settings
         self.get_logger().info(f'parameters set: {", ".join(sorted(changes))}')
         return SetParametersResult(successful=True)
 

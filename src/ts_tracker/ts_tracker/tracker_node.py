@@ -27,8 +27,10 @@ from visualization_msgs.msg import MarkerArray
 
 from ts_tracker import conversions as conv
 from ts_tracker.config import (
+    NODE_SETTINGS,
     default_parameters,
     describe,
+    node_settings,
     object_parameters,
     pipeline_config_from_parameters,
     plain_value,
@@ -57,9 +59,7 @@ RESTART_PARAMETERS = frozenset({'objects', 'image_transport', 'history_depth'})
 NODE_PARAMETERS = {
     'image_transport': ('auto', 'images to use: auto (raw if it arrives, else compressed), raw, '
                                 'compressed'),
-    'pan_joint': ('head_pan', 'name of the pan joint in /head/joint_states'),
-    'tilt_joint': ('head_tilt', 'name of the tilt joint in /head/joint_states'),
-    'warn_throttle_s': (2.0, 'at most one warning per problem in this many seconds'),
+    **NODE_SETTINGS,
     'history_depth': (600, '/tracker/objects frames kept for late joiners (transient local): a '
                            'pool restarted within this many frames gets what it missed'),
 }
@@ -108,9 +108,12 @@ class TrackerNode(Node):
         if self.transport not in ('auto', 'raw', 'compressed'):
             raise TrackerError(f'image_transport must be auto, raw or compressed, '
                                f'got {self.transport!r}')
-        self.pan_joint = str(self.get_parameter('pan_joint').value)
-        self.tilt_joint = str(self.get_parameter('tilt_joint').value)
-        self.throttle = float(self.get_parameter('warn_throttle_s').value)
+        self.pan_joint, self.tilt_joint, self.throttle = node_settings(
+            self.get_parameter('pan_joint').value, self.get_parameter('tilt_joint').value,
+            self.get_parameter('warn_throttle_s').value)
+        history_depth = int(self.get_parameter('history_depth').value)
+        if history_depth < 1:
+            raise TrackerError(f'history_depth must be >= 1 frame, got {history_depth}')
         self._colours = {o.name: o.rgba for o in self.config.tracker.objects}
         self._source: dict[str, str] = {}
         self._last_warn: dict[str, float] = {}
@@ -127,7 +130,7 @@ class TrackerNode(Node):
         # pool gets the frames it missed (docs/robustness.md)
         self.pub_objects = self.create_publisher(
             MarkerArray, '/tracker/objects',
-            QoSProfile(depth=max(1, int(self.get_parameter('history_depth').value)),
+            QoSProfile(depth=history_depth,
                        reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.TRANSIENT_LOCAL,
                        history=HistoryPolicy.KEEP_LAST))
@@ -180,15 +183,16 @@ class TrackerNode(Node):
                                          '(restart it with the new value)')
         try:
             new = reconfigured(self._flat, changes, pipeline_config_from_parameters)
+            settings = node_settings(changes.get('pan_joint', self.pan_joint),
+                                     changes.get('tilt_joint', self.tilt_joint),
+                                     changes.get('warn_throttle_s', self.throttle))
         except ConfigError as err:
             return SetParametersResult(successful=False, reason=str(err))
         if new is not None:
             self._flat, self.config = new
             self.pipeline.reconfigure(self.config)
             self._colours = {o.name: o.rgba for o in self.config.tracker.objects}
-        self.pan_joint = str(changes.get('pan_joint', self.pan_joint))
-        self.tilt_joint = str(changes.get('tilt_joint', self.tilt_joint))
-        self.throttle = float(changes.get('warn_throttle_s', self.throttle))
+        self.pan_joint, self.tilt_joint, self.throttle = settings
         self.get_logger().info(f'parameters set: {", ".join(sorted(changes))}')
         return SetParametersResult(successful=True)
 
