@@ -188,3 +188,29 @@ def test_a_shake_starting_in_a_sparse_history_is_no_re_placement() -> None:
         if estimator.update(t, {'red': (position, Z)}).salient == 'red' and salient_at is None:
             salient_at = t
     assert salient_at is not None and salient_at - 1.0 <= 0.7
+
+
+def test_a_re_placed_salient_object_is_not_replaced_by_an_object_only_wobbling() -> None:
+    # seed 509's basket bag: red, salient, is put into the basket (blue), whose tracked centre
+    # wobbles by 1-2 cm while red hides part of it; both are re-placed for the next
+    # demonstration, red by 25 cm, blue by 2.5 cm (too little to count as a re-placement).
+    # With red's held saliency dropped to zero, blue's wobble made blue salient, and red's next
+    # shake won back only 0.53 s after it started.
+    rng = np.random.default_rng(1)
+    estimator, history = SaliencyEstimator(), []
+    for k in range(round(5.0 * RATE)):
+        t = k / RATE
+        red = np.array([0.2, 0.2, 0.85]) + shake(t, 0.2, 0.04)
+        blue = np.array([0.2, 0.2, 0.8])
+        if 1.5 <= t < 2.5:  # red lowered into the basket: blue's centre follows it
+            red = red + np.array([0.0, 0.0, -0.05 * (t - 1.5)])
+            blue = blue + rng.normal(0.0, 0.012, 3)
+        if t >= 2.5:
+            red = np.array([-0.05, 0.05, 0.78]) + shake(t, 3.2, 0.04)
+            blue = np.array([0.184, 0.185, 0.8])
+        state = estimator.update(t, {'red': (red, Z), 'blue': (blue, Z)})
+        history.append((t, state.salient))
+        if abs(t - 2.4) < 0.5 / RATE:
+            assert state.saliency['blue'] > 2.0 * estimator.config.min_saliency  # it wobbles
+    assert first_time(history, 'red', 0.0) < 0.7
+    assert all(s == 'red' for t, s in history if t >= 0.7)

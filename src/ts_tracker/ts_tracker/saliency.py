@@ -20,7 +20,8 @@ shake wins at once. An object unseen for ``lost_timeout_s`` loses its salience. 
 faster than ``max_speed_mps``, or larger than ``rest_jump_m`` straight out of rest or
 ``jump_ratio`` times the largest step of the last 0.25 s (an object re-placed, also while it
 was still settling from being put down, or a tracking switch), restarts its window; a re-placed
-salient object also drops its held saliency.
+salient object also drops its held saliency to the largest saliency the other objects have at
+that moment (the next shake need not beat the last one, only what is already there).
 """
 
 from __future__ import annotations
@@ -130,14 +131,12 @@ class SaliencyEstimator:
         c = self.config
         if self._last_stamp is not None and stamp < self._last_stamp - 1e-9:
             self.reset()  # time went backwards (bag restarted): start over
+        salient_replaced = False
         for name, (position, axis) in observations.items():
             history = self._history.setdefault(name, deque())
             if history and self._replaced(history, stamp, np.asarray(position, float)):
                 history.clear()  # re-placed or re-identified: not a movement
-                if name == self._salient:
-                    # what it is held salient for happened somewhere else: a new
-                    # demonstration starts, the next shake need not beat the last one
-                    self._held = 0.0
+                salient_replaced = salient_replaced or name == self._salient
             history.append((float(stamp), np.asarray(position, float),
                             None if axis is None else np.asarray(axis, float)))
             self._last_seen[name] = float(stamp)
@@ -165,6 +164,13 @@ class SaliencyEstimator:
                                                   c.time_constant_s, c.detrend)
             saliency[name] = (c.position_weight * var_pos[name]
                               + c.orientation_weight * var_ori[name])
+        if salient_replaced:
+            # what it is held salient for happened somewhere else: a new demonstration
+            # starts, and the next shake need not beat the last one, only what the other
+            # objects show now (a container that an object was just put into wobbles by 1-2 cm
+            # while it is partly hidden, and is re-placed by too little to tell)
+            self._held = max((v for n, v in saliency.items() if n != self._salient),
+                             default=0.0)
         switched = self._apply_hysteresis(stamp, saliency)
         self._last_stamp = float(stamp)
         return SaliencyState(float(stamp), saliency, var_pos, var_ori, self._salient, switched)
