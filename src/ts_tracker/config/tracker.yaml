@@ -7,8 +7,8 @@ tracker:
       linear_edges: false, matting_window_px: 3, chroma_weight: 0.1, shade_min: 0.4,
       shade_max: 1.3, shade_residual: 0.03, matting_background_samples: true}
     stereo: {epipolar_tolerance_px: 3.0, epipolar_fraction: 0.25, min_depth_m: 0.25,
-      max_depth_m: 4.0, max_area_ratio: 2.0, axis_line_px: 0.05, axis_end_px: 0.15,
-      axis_elevation_std_deg: 8.0, right_search_window: true,
+      max_depth_m: 4.0, max_area_ratio: 2.0, max_width_ratio: 1.25, axis_line_px: 0.05,
+      axis_end_px: 0.15, axis_elevation_std_deg: 8.0, right_search_window: true,
       end_ellipse_max_deg: 30.0, end_ellipse_elevation_std_deg: 4.0, end_cap_face: true,
       end_cap_min_contrast: 0.0, end_tip_px: 0.35, end_tip_scale_std: 0.01,
       end_tip_bias_px: 0.2, centroid_depth_std: 0.01, end_tip_axis_std_deg: 0.09}

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import cv2
 import numpy as np
 import pytest
 
@@ -148,3 +149,25 @@ def test_shift_bounds_how_far_rectification_moves_a_pixel() -> None:
     moved = np.abs(camera.rectify_point(raw) - raw).max(axis=0)
     assert np.all(moved <= shift + 0.05)
     assert np.all(moved > shift - 1.0)
+
+
+def test_an_object_hidden_in_part_in_one_view_only_is_not_triangulated(tracker, render,
+                                                                        cylinder) -> None:
+    # seed 702's place bag: a red cylinder passing in front of the yellow box hid 30-40 % of
+    # it in the right view only; the narrower right blob shifted the disparity and the box was
+    # reported 10-15 cm off, which made ts_select pick a task space of the unmoved box
+    left, right = render([cylinder('yellow', (0.25, 0.0, 0.8))], pan=0.0, tilt=0.35)
+    seen = tracker.process(1.0, left, right, 0.0, 0.35)
+    assert 'yellow' in seen.objects
+    hsv = cv2.cvtColor(right, cv2.COLOR_BGR2HSV)
+    columns = np.flatnonzero(cv2.inRange(hsv, (20, 100, 100), (35, 255, 255)).any(axis=0))
+    hidden = right.copy()
+    cut = columns[0] + int(0.65 * (columns[-1] - columns[0] + 1))
+    hidden[:, cut:columns[-1] + 3] = (110, 110, 110)  # a grey occluder over its right part
+    result = tracker.process(2.0, left, hidden, 0.0, 0.35)
+    assert 'yellow' not in result.objects
+    assert result.missing['yellow'] == 'no epipolar-consistent blob pair'
+    # the same cut within the width tolerance (a tenth of the box) still gives it
+    slight = right.copy()
+    slight[:, columns[-1] - int(0.1 * (columns[-1] - columns[0])):columns[-1] + 3] = (110, 110, 110)
+    assert 'yellow' in tracker.process(3.0, left, slight, 0.0, 0.35).objects

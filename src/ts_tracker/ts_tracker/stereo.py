@@ -2,7 +2,9 @@
 
 Blobs of the same object in the two views are paired when their rectified centroids lie on the
 same row (epipolar consistency), their disparity gives a depth inside the working range and their
-areas agree. The pair is triangulated from the rectified pixels of the centroids. The 3D principal
+areas and their widths along the rows agree (an object that another hides in part in one view
+only is narrower there, and its centroid's disparity errs by up to half the hidden width). The
+pair is triangulated from the rectified pixels of the centroids. The 3D principal
 axis is the intersection of the two planes through each camera centre and its image principal
 axis (the back-projected image lines); when those planes are almost the same (the axis lies in
 an epipolar plane) the axis comes from triangulating the blob ends instead.
@@ -33,7 +35,10 @@ Array = NDArray[np.float64]
 @dataclass(frozen=True)
 class StereoConfig:
     """Epipolar tolerance (rectified pixels, plus ``epipolar_fraction`` of the blob's minor
-    extent), working depth range (m), the largest left/right area ratio, and the assumed pixel
+    extent), working depth range (m), the largest left/right area ratio and width ratio (the
+    blobs' boxes along the rows: an object that something hides in one view only is narrower
+    there, and its centroid's disparity then errs by up to half the hidden width), and the
+    assumed pixel
     errors that weight the two axis cues: ``axis_line_px`` of the image axis line across its
     direction at the blob ends, ``axis_end_px`` of the blob ends along it. With
     ``right_search_window`` the right view is searched only where a blob can match one of the
@@ -57,6 +62,7 @@ class StereoConfig:
     min_depth_m: float = 0.25
     max_depth_m: float = 4.0
     max_area_ratio: float = 2.0
+    max_width_ratio: float = 1.25
     axis_line_px: float = 0.05
     axis_end_px: float = 0.15
     axis_elevation_std_deg: float = 8.0
@@ -85,8 +91,9 @@ class StereoConfig:
         if not self.end_tip_axis_std_deg >= 0.0:
             raise ConfigError(f'end_tip_axis_std_deg must be >= 0, got '
                               f'{self.end_tip_axis_std_deg}')
-        if self.max_area_ratio < 1.0:
-            raise ConfigError(f'max_area_ratio must be >= 1, got {self.max_area_ratio}')
+        if self.max_area_ratio < 1.0 or self.max_width_ratio < 1.0:
+            raise ConfigError(f'max_area_ratio and max_width_ratio must be >= 1, got '
+                              f'{self.max_area_ratio}, {self.max_width_ratio}')
         if not (self.axis_line_px > 0.0 and self.axis_end_px > 0.0):
             raise ConfigError(f'axis_line_px and axis_end_px must be > 0, got '
                               f'{self.axis_line_px}, {self.axis_end_px}')
@@ -214,7 +221,9 @@ class StereoMatcher:
                 dv = abs(float(rl.centroid[1] - rr.centroid[1]))
                 disparity = float(rl.centroid[0] - rr.centroid[0])
                 ratio = max(bl.area, br.area) / max(min(bl.area, br.area), 1e-9)
+                widths = bl.bbox[2], br.bbox[2]
                 if (dv > tolerance or ratio > self.config.max_area_ratio
+                        or max(widths) > self.config.max_width_ratio * max(min(widths), 1)
                         or not (self.disparity_range[0] <= disparity <= self.disparity_range[1])):
                     continue
                 cost = dv / tolerance + math.log(ratio)
