@@ -155,19 +155,28 @@ def test_an_object_hidden_in_part_in_one_view_only_is_not_triangulated(tracker, 
                                                                         cylinder) -> None:
     # seed 702's place bag: a red cylinder passing in front of the yellow box hid 30-40 % of
     # it in the right view only; the narrower right blob shifted the disparity and the box was
-    # reported 10-15 cm off, which made ts_select pick a task space of the unmoved box
+    # reported 9-15 cm off, which made ts_select pick a task space of the unmoved box
     left, right = render([cylinder('yellow', (0.25, 0.0, 0.8))], pan=0.0, tilt=0.35)
-    seen = tracker.process(1.0, left, right, 0.0, 0.35)
-    assert 'yellow' in seen.objects
+    assert 'yellow' in tracker.process(1.0, left, right, 0.0, 0.35).objects
     hsv = cv2.cvtColor(right, cv2.COLOR_BGR2HSV)
-    columns = np.flatnonzero(cv2.inRange(hsv, (20, 100, 100), (35, 255, 255)).any(axis=0))
-    hidden = right.copy()
-    cut = columns[0] + int(0.65 * (columns[-1] - columns[0] + 1))
-    hidden[:, cut:columns[-1] + 3] = (110, 110, 110)  # a grey occluder over its right part
-    result = tracker.process(2.0, left, hidden, 0.0, 0.35)
+    mask = cv2.inRange(hsv, (20, 100, 100), (35, 255, 255))
+    columns, rows = np.flatnonzero(mask.any(axis=0)), np.flatnonzero(mask.any(axis=1))
+    width = columns[-1] - columns[0] + 1
+
+    def covered(fraction: float, colour: tuple[int, int, int]) -> np.ndarray:
+        """The right view with the box's right ``fraction`` painted over in ``colour``."""
+        image = right.copy()
+        cut = columns[-1] + 1 - int(fraction * width)
+        image[rows[0] - 5:rows[-1] + 6, cut:columns[-1] + 12] = colour
+        return image
+
+    # hidden by another tracked object (a red occluder): refused
+    result = tracker.process(2.0, left, covered(0.35, (30, 30, 200)), 0.0, 0.35)
     assert 'yellow' not in result.objects
     assert result.missing['yellow'] == 'no epipolar-consistent blob pair'
-    # the same cut within the width tolerance (a tenth of the box) still gives it
-    slight = right.copy()
-    slight[:, columns[-1] - int(0.1 * (columns[-1] - columns[0])):columns[-1] + 3] = (110, 110, 110)
-    assert 'yellow' in tracker.process(3.0, left, slight, 0.0, 0.35).objects
+    # hidden by something untracked (grey): the views of a thin box alone differ by up to
+    # 1.27x, so a narrower view alone is no reason to refuse the pair
+    assert 'yellow' in tracker.process(3.0, left, covered(0.35, (110, 110, 110)), 0.0,
+                                       0.35).objects
+    # a red occluder over a tenth of it: within the width ratio
+    assert 'yellow' in tracker.process(4.0, left, covered(0.1, (30, 30, 200)), 0.0, 0.35).objects

@@ -58,7 +58,8 @@ _DESCRIPTIONS = {
     'stereo.max_depth_m': 'farthest accepted depth (m)',
     'stereo.max_area_ratio': 'largest left/right blob area ratio',
     'stereo.max_width_ratio': ('largest left/right ratio of the blob boxes\' widths along the '
-                               'rows (an object hidden in part in one view is narrower there)'),
+                               'rows of a pair touching another object\'s blob (one hidden in '
+                               'part in one view is narrower there)'),
     'stereo.axis_line_px': 'assumed error of an image axis line across it at the blob ends (px)',
     'stereo.axis_end_px': 'assumed error of the blob (moment) ends along the axis (px)',
     'stereo.axis_elevation_std_deg': 'assumed error of an axis tilt towards the camera (deg); a '

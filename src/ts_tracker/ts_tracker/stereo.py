@@ -13,6 +13,7 @@ an epipolar plane) the axis comes from triangulating the blob ends instead.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -35,10 +36,11 @@ Array = NDArray[np.float64]
 @dataclass(frozen=True)
 class StereoConfig:
     """Epipolar tolerance (rectified pixels, plus ``epipolar_fraction`` of the blob's minor
-    extent), working depth range (m), the largest left/right area ratio and width ratio (the
-    blobs' boxes along the rows: an object that something hides in one view only is narrower
-    there, and its centroid's disparity then errs by up to half the hidden width), and the
-    assumed pixel
+    extent), working depth range (m), the largest left/right area ratio, the largest width
+    ratio (of the blobs' boxes along the rows) of a pair that touches another object's blob (an
+    object that another hides in part in one view only is narrower there, and its centroid's
+    disparity errs by up to half the hidden width; alone, a thin box's two views differ by up
+    to 1.27x), and the assumed pixel
     errors that weight the two axis cues: ``axis_line_px`` of the image axis line across its
     direction at the blob ends, ``axis_end_px`` of the blob ends along it. With
     ``right_search_window`` the right view is searched only where a blob can match one of the
@@ -187,6 +189,18 @@ def _ray(camera: PinholeCamera, uv_rect: Array) -> Array:
                      1.0])
 
 
+Box = tuple[int, int, int, int]
+
+
+def _touches(box: Box, others: Sequence[Box], margin_px: int = 2) -> bool:
+    """Whether ``box`` (u0, v0, width, height) comes within ``margin_px`` of one of ``others``
+    (a matted edge reaches about 2 px beyond a blob's box)."""
+    u, v, w, h = box
+    return any(ou - margin_px < u + w and u - margin_px < ou + ow
+               and ov - margin_px < v + h and v - margin_px < ov + oh
+               for ou, ov, ow, oh in others)
+
+
 class StereoMatcher:
     """Pairs and triangulates blobs of a rectified stereo rig."""
 
@@ -201,8 +215,11 @@ class StereoMatcher:
         self, left: list[RectifiedBlob], right: list[RectifiedBlob], min_elongation: float,
         prior: ShapePrior | BottlePrior | None = None, up: Array | None = None,
         ends: BottleEnds | None = None,
+        others: tuple[Sequence[Box], Sequence[Box]] = ((), ()),
     ) -> StereoMeasurement | None:
         """The most consistent left/right pair of one object's blobs, triangulated, or None.
+        ``others``: the boxes (u0, v0, width, height) of the other objects' blobs in the left
+        and the right view.
 
         With a shape ``prior`` (and ``up``, world z in the left rectified frame) the centre is
         the prior's correction of the centroid triangulation (see :mod:`ts_tracker.shape_prior`).
@@ -223,7 +240,8 @@ class StereoMatcher:
                 ratio = max(bl.area, br.area) / max(min(bl.area, br.area), 1e-9)
                 widths = bl.bbox[2], br.bbox[2]
                 if (dv > tolerance or ratio > self.config.max_area_ratio
-                        or max(widths) > self.config.max_width_ratio * max(min(widths), 1)
+                        or (max(widths) > self.config.max_width_ratio * max(min(widths), 1)
+                            and (_touches(bl.bbox, others[0]) or _touches(br.bbox, others[1])))
                         or not (self.disparity_range[0] <= disparity <= self.disparity_range[1])):
                     continue
                 cost = dv / tolerance + math.log(ratio)

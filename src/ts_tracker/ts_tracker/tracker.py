@@ -219,10 +219,12 @@ class StereoTracker:
                     reason = 'no blob of valid size'
                 missing[obj.name] = f'{reason} in {side}'
                 continue
+            others = tuple([b.bbox for name, found in views.blobs.items() if name != obj.name
+                            for b in found] for views in (views_left, views_right))
             measurement = self._matcher.match(
                 rectified_left[obj.name], rectified_right[obj.name],
                 obj.min_elongation, self._priors.get(obj.name), R_world_rect[2],
-                self._bottle_ends.get(obj.name),
+                self._bottle_ends.get(obj.name), others,
             )
             if measurement is None:
                 missing[obj.name] = 'no epipolar-consistent blob pair'
