@@ -116,7 +116,11 @@ def test_replay_faster_gives_the_same_selection_or_warns(ros_graph, offline_sele
         assert skipped and reasons, pool_log
         assert all('unseen for' in reason or 'after its start boundary' in reason
                    for reason in reasons), reasons
-    if tracked < PAIRS:  # no silent drops: the tracker names the images it skipped
-        assert skipped and 'falls behind the image rate' in log, log
+    if tracked < PAIRS:
+        # no silent drops: the tracker names the images it skipped, or the pairs it dropped
+        # (the CI of 2026-12-22 16:05 at 2x: one pair whose head states were lost while the
+        # replay started, 'dropped: no head joint state within 0.1 s')
+        dropped = re.findall(r'pair at t=[\d.]+ dropped', log)
+        assert (skipped and 'falls behind the image rate' in log) or dropped, log
     if selection != offline_selection:  # beyond the limit: only with a warning
         assert skipped or lags, f'{rate}x changed the selection to {selection} without a warning'
