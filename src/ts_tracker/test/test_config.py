@@ -73,10 +73,17 @@ def test_parameters_set_while_running_are_validated_by_the_same_builder() -> Non
 
 
 def test_node_settings_are_checked() -> None:
-    assert node_settings('pan', 'tilt', 0) == ('pan', 'tilt', 0.0)
+    def settings(pan, tilt, throttle):
+        return node_settings({'pan_joint': pan, 'tilt_joint': tilt, 'warn_throttle_s': throttle})
+
+    assert settings('pan', 'tilt', 0) == ('pan', 'tilt', 0.0)
     for args, text in ((('pan', 'pan', 1.0), 'two different joint names'),
                        (('', 'tilt', 1.0), 'two different joint names'),
                        (('pan', 'tilt', -1.0), 'warn_throttle_s must be finite and >= 0'),
                        (('pan', 'tilt', math.nan), 'warn_throttle_s must be finite')):
         with pytest.raises(ConfigError, match=text):
-            node_settings(*args)
+            settings(*args)
+    # a live change over the current settings; other parameters ignored
+    assert node_settings({'tilt_joint': 'neck_tilt', 'gaze.lead_s': 0.1},
+                         ('neck_pan', 'head_tilt', 2.0)) == ('neck_pan', 'neck_tilt', 2.0)
+    assert node_settings({}) == ('head_pan', 'head_tilt', 2.0)

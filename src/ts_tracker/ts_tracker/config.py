@@ -320,12 +320,17 @@ NODE_SETTINGS = {
 }
 
 
-def node_settings(pan_joint: Any, tilt_joint: Any, warn_throttle_s: Any
+def node_settings(values: Mapping[str, Any], current: tuple[str, str, float] | None = None
                   ) -> tuple[str, str, float]:
-    """The tracker's and the gaze controller's own settings (:data:`NODE_SETTINGS`), checked:
-    two different, non-empty joint names (a name no joint state has drops every head state) and
-    a throttle period >= 0 s."""
-    pan, tilt, throttle = str(pan_joint), str(tilt_joint), float(warn_throttle_s)
+    """The tracker's and the gaze controller's own settings (:data:`NODE_SETTINGS`) as (pan
+    joint, tilt joint, warning throttle): ``values`` (parameter name -> value; other names are
+    ignored) over ``current`` (default: the defaults), checked: two different, non-empty joint
+    names (a name no joint state has drops every head state) and a throttle period >= 0 s."""
+    merged = dict(zip(NODE_SETTINGS, current, strict=True)) if current is not None else {
+        name: default for name, (default, _) in NODE_SETTINGS.items()}
+    merged.update((name, value) for name, value in values.items() if name in NODE_SETTINGS)
+    pan, tilt = str(merged['pan_joint']), str(merged['tilt_joint'])
+    throttle = float(merged['warn_throttle_s'])
     if not pan or not tilt or pan == tilt:
         raise ConfigError(f'pan_joint and tilt_joint must be two different joint names, got '
                           f'{pan!r} and {tilt!r}')

@@ -67,8 +67,7 @@ class GazeControllerNode(Node):
             raise TrackerError(f'rate_hz must be > 0, got {rate}')
         self.dt = 1.0 / rate
         self.pan_joint, self.tilt_joint, self.throttle = node_settings(
-            self.get_parameter('pan_joint').value, self.get_parameter('tilt_joint').value,
-            self.get_parameter('warn_throttle_s').value)
+            {name: self.get_parameter(name).value for name in NODE_SETTINGS})
         self._last_warn: dict[str, float] = {}
         self.salient: str | None = None
         self.pub = self.create_publisher(Float64MultiArray, '/head_controller/commands',
@@ -90,9 +89,7 @@ class GazeControllerNode(Node):
                                        'gaze controller starts (restart it with the new value)')
         try:
             new = reconfigured(self._flat, changes, gaze_config_from_parameters)
-            settings = node_settings(changes.get('pan_joint', self.pan_joint),
-                                     changes.get('tilt_joint', self.tilt_joint),
-                                     changes.get('warn_throttle_s', self.throttle))
+            settings = node_settings(changes, (self.pan_joint, self.tilt_joint, self.throttle))
         except ConfigError as err:
             return SetParametersResult(successful=False, reason=str(err))
         if new is not None:

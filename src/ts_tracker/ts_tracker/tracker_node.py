@@ -109,8 +109,7 @@ class TrackerNode(Node):
             raise TrackerError(f'image_transport must be auto, raw or compressed, '
                                f'got {self.transport!r}')
         self.pan_joint, self.tilt_joint, self.throttle = node_settings(
-            self.get_parameter('pan_joint').value, self.get_parameter('tilt_joint').value,
-            self.get_parameter('warn_throttle_s').value)
+            {name: self.get_parameter(name).value for name in NODE_SETTINGS})
         history_depth = int(self.get_parameter('history_depth').value)
         if history_depth < 1:
             raise TrackerError(f'history_depth must be >= 1 frame, got {history_depth}')
@@ -183,9 +182,7 @@ class TrackerNode(Node):
                                          '(restart it with the new value)')
         try:
             new = reconfigured(self._flat, changes, pipeline_config_from_parameters)
-            settings = node_settings(changes.get('pan_joint', self.pan_joint),
-                                     changes.get('tilt_joint', self.tilt_joint),
-                                     changes.get('warn_throttle_s', self.throttle))
+            settings = node_settings(changes, (self.pan_joint, self.tilt_joint, self.throttle))
         except ConfigError as err:
             return SetParametersResult(successful=False, reason=str(err))
         if new is not None:
